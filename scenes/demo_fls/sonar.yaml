@@ -1,0 +1,16 @@
+# The built-in demo: the FLS experiment of Cerqueira et al. (2017), §5.
+# A vehicle 5 m above a flat seabed looks at a subsea manifold 20 m ahead
+# with a forward-looking sonar tilted 20° down: 120° × 20°, 256 beams,
+# 500 bins, 50 m range.
+scene: world.sdf
+vehicle_pose: {xyz: [0, 0, 5], rpy_deg: [0, 0, 0]}
+sonar:
+  type: fls
+  mount: {xyz: [0.8, 0, 0.2], rpy_deg: [0, 20, 0]}  # positive pitch = down in FLU
+  fov_deg: 120
+  aperture_deg: 20
+  beams: 256
+  bins: 500
+  min_range: 0.5
+  max_range: 50
+  sound_speed: 1500

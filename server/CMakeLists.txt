@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.22)
+project(sonarsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenSceneGraph REQUIRED COMPONENTS osgViewer osgDB osgUtil)
+find_package(OpenThreads REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(sdformat12 REQUIRED)
+# Debian ships OpenCV's CMake config only in the heavy libopencv-dev
+# metapackage (VTK, Qt, ...); the three module packages suffice.
+find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(OpenCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  list(APPEND OpenCV_LIBS ${OpenCV_${module}_LIBRARY})
+endforeach()
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(GTest REQUIRED)
+
+get_filename_component(SONARSIM_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+
+# Everything but the GL context. It calls GL functions, but links no GL
+# library: each executable brings its own (libOpenGL for EGL, or libOSMesa,
+# which must come first in symbol resolution).
+add_library(sonarsim_core STATIC
+  src/gl/context_info.cpp
+  src/render/headless_graphics_context.cpp
+  src/render/shader_program.cpp
+  src/render/gbuffer_renderer.cpp
+  src/scene/resource_resolver.cpp
+  src/scene/shapes.cpp
+  src/scene/mesh_loader.cpp
+  src/scene/scene_stats.cpp
+  src/scene/sdf_world.cpp
+  src/sonar/fls_config.cpp
+  src/sonar/view_plan.cpp
+  src/sonar/beam_lut.cpp
+  src/sonar/range_binner.cpp
+  src/sonar/forward_looking_sonar.cpp
+  src/output/npy_writer.cpp
+  src/output/fan_image.cpp
+  src/daemon/install_paths.cpp
+  src/daemon/run_config.cpp
+  src/daemon/cli.cpp
+  src/daemon/fls_pipeline.cpp
+)
+target_include_directories(sonarsim_core PUBLIC src ${OPENSCENEGRAPH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIR})
+target_compile_definitions(sonarsim_core PUBLIC
+  SONARSIM_SOURCE_DIR="${SONARSIM_ROOT}" SONARSIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sonarsim_core PUBLIC
+  ${OPENSCENEGRAPH_LIBRARIES} ${OPENTHREADS_LIBRARIES}
+  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
+set_target_properties(sonarsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(sonarsim_egl STATIC src/gl/egl_context.cpp)
+target_link_libraries(sonarsim_egl PUBLIC sonarsim_core OpenGL::EGL OpenGL::OpenGL)
+
+add_library(sonarsim_osmesa STATIC src/gl/osmesa_context.cpp)
+target_link_libraries(sonarsim_osmesa PUBLIC PkgConfig::OSMESA sonarsim_core)
+
+add_executable(sonarsimd src/daemon/main.cpp)
+target_link_libraries(sonarsimd PRIVATE sonarsim_egl)
+
+add_executable(sonarsimd-osmesa src/daemon/main.cpp)
+target_link_libraries(sonarsimd-osmesa PRIVATE sonarsim_osmesa)
+set_target_properties(sonarsimd-osmesa PROPERTIES ENABLE_EXPORTS ON)
+
+add_executable(sonarsim-bench bench/bench_fls.cpp)
+target_link_libraries(sonarsim-bench PRIVATE sonarsim_egl)
+
+install(TARGETS sonarsimd sonarsimd-osmesa RUNTIME DESTINATION bin)
+install(DIRECTORY ${SONARSIM_ROOT}/shaders/ DESTINATION share/sonarsim/shaders)
+install(DIRECTORY ${SONARSIM_ROOT}/scenes/ DESTINATION share/sonarsim/scenes)
+
+enable_testing()
+file(GLOB SONARSIM_CPP_TESTS CONFIGURE_DEPENDS ${SONARSIM_ROOT}/tests/cpp/*.cpp)
+add_executable(sonarsim_tests ${SONARSIM_CPP_TESTS})
+target_link_libraries(sonarsim_tests PRIVATE sonarsim_egl GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(sonarsim_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "SONARSIM_TEST_DATA=${SONARSIM_ROOT}/tests/data")

@@ -1,0 +1,46 @@
+#include "daemon/fls_pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "render/shader_program.hpp"
+
+namespace sonarsim::daemon {
+
+render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& c, const std::vector<render::ViewSpec>& views) {
+    // A point at range r lies at depth r / |corner ray| or more; the near
+    // plane sits at half that for min_range, but no closer than 1 cm, so that
+    // 24-bit depth keeps its precision. The far plane is max_range itself
+    // (depth <= range), with margin for the footprint of the last bin.
+    double corner = 1.0;
+    for (const auto& v : views)
+        corner = std::max(corner, std::sqrt(1.0 + v.tanHalfWidth * v.tanHalfWidth + v.tanHalfHeight * v.tanHalfHeight));
+    return {std::max(0.01, 0.5 * c.minRange / corner), 1.01 * c.maxRange};
+}
+
+FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
+                         const std::filesystem::path& shaderDir, const sonar::FlsConfig& config)
+    : sonar_(config),
+      renderer_(context, scene.root, render::loadGBufferProgram(shaderDir), sonar_.views(),
+                clipPlanesFor(sonar_.config(), sonar_.views())) {}
+
+sonar::SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, StageTimings* timings,
+                                    sonar::BinningStats* stats) {
+    using Clock = std::chrono::steady_clock;
+    render::RenderTimings rt;
+    const auto t0 = Clock::now();
+    last_ = &renderer_.render(sonarPose, &rt);
+    const auto t1 = Clock::now();
+    sonar::SonarFrame frame = sonar_.makeFrame(*last_, sonarPose, pingNumber_++, timestamp, stats);
+    const auto t2 = Clock::now();
+    if (timings) {
+        timings->renderMs = rt.renderMs;
+        timings->readbackMs = rt.readbackMs;
+        timings->binningMs = std::chrono::duration<double, std::milli>(t2 - t1).count();
+        timings->totalMs = std::chrono::duration<double, std::milli>(t2 - t0).count();
+    }
+    return frame;
+}
+
+}  // namespace sonarsim::daemon

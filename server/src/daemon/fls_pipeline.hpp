@@ -1,0 +1,43 @@
+// Wires one FLS to the renderer: pose in, SonarFrame out, with stage timings.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "gl/headless_context.hpp"
+#include "render/gbuffer_renderer.hpp"
+#include "scene/sdf_world.hpp"
+#include "sonar/forward_looking_sonar.hpp"
+
+namespace sonarsim::daemon {
+
+struct StageTimings {
+    double renderMs = 0.0;
+    double readbackMs = 0.0;
+    double binningMs = 0.0;
+    double totalMs = 0.0;
+};
+
+class FlsPipeline {
+public:
+    FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
+                const std::filesystem::path& shaderDir, const sonar::FlsConfig& config);
+
+    sonar::SonarFrame ping(const Pose& sonarPose, double timestamp, StageTimings* timings = nullptr,
+                           sonar::BinningStats* stats = nullptr);
+
+    const sonar::ForwardLookingSonar& sonar() const { return sonar_; }
+    // The last G-buffers, one per view, for inspection and tests.
+    const std::vector<render::GBuffer>& gbuffers() const { return *last_; }
+
+private:
+    sonar::ForwardLookingSonar sonar_;
+    render::GBufferRenderer renderer_;
+    const std::vector<render::GBuffer>* last_ = nullptr;
+    std::uint64_t pingNumber_ = 0;
+};
+
+// Near and far planes that keep every range in [min, max] inside the frusta.
+render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& config, const std::vector<render::ViewSpec>& views);
+
+}  // namespace sonarsim::daemon

@@ -1,0 +1,178 @@
+#include "render/gbuffer_renderer.hpp"
+
+#include <osg/Group>
+#include <osg/Texture2D>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "render/headless_graphics_context.hpp"
+#include "render/shader_program.hpp"
+
+namespace sonarsim::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr GLenum kTextureRedType = 0x8C10;  // GL_TEXTURE_RED_TYPE
+
+osg::ref_ptr<osg::Texture2D> floatTarget(int width, int height, GLint internalFormat, GLenum format) {
+    osg::ref_ptr<osg::Texture2D> t = new osg::Texture2D;
+    t->setTextureSize(width, height);
+    t->setInternalFormat(internalFormat);
+    t->setSourceFormat(format);
+    t->setSourceType(GL_FLOAT);
+    // Nearest, no mipmaps: the values are data, never to be blended.
+    t->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+    t->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+    t->setResizeNonPowerOfTwoHint(false);
+    return t;
+}
+
+// Reads a texture back into `dst`. On the first frame, also refuses what OSG
+// does silently: an 8-bit target (values clamped to [0, 1]) or no float at all.
+void readTexture(osg::State& state, osg::Texture2D& texture, GLint internalFormat, GLenum format,
+                 float* dst, bool check) {
+    osg::Texture::TextureObject* object = texture.getTextureObject(state.getContextID());
+    if (!object) throw RenderError("a G-buffer target was never created (FBO setup failed)");
+    glBindTexture(GL_TEXTURE_2D, object->id());
+    if (check) {
+        GLint actualFormat = 0, redType = 0;
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT, &actualFormat);
+        glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, kTextureRedType, &redType);
+        if (actualFormat != internalFormat || redType != GL_FLOAT)
+            throw RenderError("a G-buffer target is not 32-bit float (internal format " +
+                              std::to_string(actualFormat) + ")");
+    }
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTexImage(GL_TEXTURE_2D, 0, format, GL_FLOAT, dst);
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+osg::Matrixd poseMatrix(const Pose& p) {
+    const auto& q = p.Rot();
+    return osg::Matrixd::rotate(osg::Quat(q.X(), q.Y(), q.Z(), q.W())) *
+           osg::Matrixd::translate(p.Pos().X(), p.Pos().Y(), p.Pos().Z());
+}
+
+}  // namespace
+
+osg::Matrixd GBufferRenderer::cameraToWorld(const Pose& sonarPose, double viewYaw) {
+    // Rows are the images of the eye axes in the sonar frame (FLU):
+    // eye x (right) = -y, eye y (up) = +z, eye z (backwards) = -x.
+    const osg::Matrixd eyeToSonar(0, -1, 0, 0,  //
+                                  0, 0, 1, 0,   //
+                                  -1, 0, 0, 0,  //
+                                  0, 0, 0, 1);
+    // A positive bearing turns the view to starboard: a negative yaw in FLU.
+    return eyeToSonar * osg::Matrixd::rotate(-viewYaw, osg::Vec3d(0, 0, 1)) * poseMatrix(sonarPose);
+}
+
+GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene,
+                                 osg::ref_ptr<osg::Program> program, std::vector<ViewSpec> views,
+                                 ClipPlanes clip)
+    : views_(std::move(views)), program_(std::move(program)) {
+    int maxW = 1, maxH = 1;
+    for (const auto& v : views_) {
+        maxW = std::max(maxW, v.width);
+        maxH = std::max(maxH, v.height);
+        GBuffer g;
+        g.width = v.width;
+        g.height = v.height;
+        g.rgba.resize(4 * static_cast<size_t>(v.width) * v.height);
+        g.footprint.resize(static_cast<size_t>(v.width) * v.height);
+        gbuffers_.push_back(std::move(g));
+    }
+
+    gc_ = new HeadlessGraphicsContext(context, maxW, maxH);
+    viewer_ = new osgViewer::Viewer;
+    // One thread owns the context; OSG must not hop threads or release it.
+    viewer_->setThreadingModel(osgViewer::Viewer::SingleThreaded);
+    viewer_->setReleaseContextAtEndOfFrameHint(false);
+
+    osg::ref_ptr<osg::Group> root = new osg::Group;
+    root->addChild(scene);
+    osg::StateSet* ss = root->getOrCreateStateSet();
+    ss->setAttributeAndModes(program_, osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
+    ss->setMode(GL_CULL_FACE, osg::StateAttribute::OFF | osg::StateAttribute::OVERRIDE);
+    ss->setMode(GL_BLEND, osg::StateAttribute::OFF | osg::StateAttribute::OVERRIDE);
+    viewer_->setSceneData(root);
+
+    for (size_t i = 0; i < views_.size(); ++i) {
+        const ViewSpec& v = views_[i];
+        osg::ref_ptr<osg::Camera> cam = new osg::Camera;
+        cam->setGraphicsContext(gc_);
+        // A custom context has no window to size the viewport from: without
+        // this OSG draws nothing and says nothing.
+        cam->setViewport(0, 0, v.width, v.height);
+        cam->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
+        Targets t{floatTarget(v.width, v.height, GL_RGBA32F_ARB, GL_RGBA),
+                  floatTarget(v.width, v.height, GL_R32F, GL_RED)};
+        cam->attach(osg::Camera::COLOR_BUFFER0, t.gbuffer.get());
+        cam->attach(osg::Camera::COLOR_BUFFER1, t.footprint.get());
+        targets_.push_back(t);
+        cam->attach(osg::Camera::DEPTH_BUFFER, GL_DEPTH_COMPONENT24);
+        cam->setClearColor(osg::Vec4(0, 0, 0, 0));  // alpha 0 = no hit
+        cam->setClearMask(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        cam->setReferenceFrame(osg::Camera::ABSOLUTE_RF);
+        cam->setComputeNearFarMode(osg::CullSettings::DO_NOT_COMPUTE_NEAR_FAR);
+        // Small-feature culling would drop a distant post; the master camera's
+        // defaults must not override these settings either.
+        cam->setCullingMode(osg::CullSettings::VIEW_FRUSTUM_CULLING);
+        cam->setInheritanceMask(osg::CullSettings::NO_VARIABLES);
+        const double n = clip.nearPlane;
+        cam->setProjectionMatrixAsFrustum(-n * v.tanHalfWidth, n * v.tanHalfWidth, -n * v.tanHalfHeight,
+                                          n * v.tanHalfHeight, n, clip.farPlane);
+        viewer_->addSlave(cam, /*useMastersSceneData=*/true);
+        cameras_.push_back(cam);
+    }
+    viewer_->realize();
+    if (!viewer_->isRealized()) throw RenderError("OSG could not realise the headless context");
+}
+
+GBufferRenderer::~GBufferRenderer() {
+    // GL objects must go while the native context still exists (OSMesa
+    // crashes otherwise): drop the scene, close the GC, then the viewer.
+    viewer_->setSceneData(nullptr);
+    gc_->close(true);
+    viewer_ = nullptr;
+    cameras_.clear();
+    gc_ = nullptr;
+}
+
+const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, RenderTimings* timings) {
+    for (size_t i = 0; i < views_.size(); ++i)
+        cameras_[i]->setViewMatrix(osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw)));
+    const auto t0 = Clock::now();
+    viewer_->frame();
+    glFinish();  // so that readback time excludes rasterisation
+    const auto t1 = Clock::now();
+    osg::State& state = *gc_->getState();
+    const bool check = !firstFrameChecked_;
+    if (check) checkProgramLinked();
+    for (size_t i = 0; i < views_.size(); ++i) {
+        readTexture(state, *targets_[i].gbuffer, GL_RGBA32F_ARB, GL_RGBA, gbuffers_[i].rgba.data(), check);
+        readTexture(state, *targets_[i].footprint, GL_R32F, GL_RED, gbuffers_[i].footprint.data(), check);
+    }
+    // OSG must re-apply its own texture bindings next frame.
+    state.dirtyAllAttributes();
+    firstFrameChecked_ = true;
+    if (timings) {
+        timings->renderMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        timings->readbackMs = msSince(t1);
+    }
+    return gbuffers_;
+}
+
+void GBufferRenderer::checkProgramLinked() const {
+    const osg::Program::PerContextProgram* pcp = program_->getPCP(*gc_->getState());
+    if (!pcp || !pcp->isLinked())
+        throw RenderError("the G-buffer shader program did not compile or link (see the GLSL log above)");
+}
+
+}  // namespace sonarsim::render

@@ -1,0 +1,69 @@
+// Renders the scene's float G-buffer for a set of views at a sonar pose.
+//
+// One FBO camera per view, with an RGBA32F colour texture (range, cos
+// incidence, reflectivity, hit), an R32F texture (range footprint) and a
+// 24-bit depth buffer, all drawn in one osgViewer frame on the thread that
+// owns the context. The textures are read back after the frame, so render
+// and readback are timed apart.
+#pragma once
+
+#include <osg/Node>
+#include <osg/Program>
+#include <osg/Texture2D>
+#include <osgViewer/Viewer>
+
+#include <memory>
+#include <vector>
+
+#include "geometry/pose.hpp"
+#include "gl/headless_context.hpp"
+#include "render/view_spec.hpp"
+
+namespace sonarsim::render {
+
+struct RenderTimings {
+    double renderMs = 0.0;    // cull + draw + glFinish
+    double readbackMs = 0.0;  // glGetTexImage of both targets, all views
+};
+
+struct ClipPlanes {
+    double nearPlane;
+    double farPlane;
+};
+
+class GBufferRenderer {
+public:
+    // `context` must outlive the renderer. Throws RenderError if GL cannot
+    // provide what the G-buffer needs (checked on the first frame).
+    GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene,
+                    osg::ref_ptr<osg::Program> program, std::vector<ViewSpec> views, ClipPlanes clip);
+    ~GBufferRenderer();
+    GBufferRenderer(const GBufferRenderer&) = delete;
+    GBufferRenderer& operator=(const GBufferRenderer&) = delete;
+
+    // Renders every view at `sonarPose` (sonar frame FLU in world ENU).
+    const std::vector<GBuffer>& render(const Pose& sonarPose, RenderTimings* timings = nullptr);
+
+    const std::vector<ViewSpec>& views() const { return views_; }
+
+    // Camera-to-world matrix (OSG row-vector convention) of a view at a pose.
+    static osg::Matrixd cameraToWorld(const Pose& sonarPose, double viewYaw);
+
+private:
+    struct Targets {
+        osg::ref_ptr<osg::Texture2D> gbuffer;
+        osg::ref_ptr<osg::Texture2D> footprint;
+    };
+    void checkProgramLinked() const;
+
+    std::vector<ViewSpec> views_;
+    std::vector<GBuffer> gbuffers_;
+    std::vector<Targets> targets_;
+    osg::ref_ptr<osg::Program> program_;
+    osg::ref_ptr<osg::GraphicsContext> gc_;
+    osg::ref_ptr<osgViewer::Viewer> viewer_;
+    std::vector<osg::ref_ptr<osg::Camera>> cameras_;
+    bool firstFrameChecked_ = false;
+};
+
+}  // namespace sonarsim::render

@@ -1,0 +1,29 @@
+// One perspective view of a sonar's field, as the renderer draws it.
+#pragma once
+
+#include <vector>
+
+namespace sonarsim::render {
+
+// A pinhole view rotated about the sonar's up axis. Its image plane at unit
+// focal length spans [-tanHalfWidth, tanHalfWidth] × [-tanHalfHeight,
+// tanHalfHeight]; pixel (col, row) has row 0 at the bottom, as GL reads it.
+struct ViewSpec {
+    double yaw = 0.0;            // bearing of the optical axis, rad, positive to starboard
+    double tanHalfWidth = 0.0;
+    double tanHalfHeight = 0.0;
+    int width = 0;               // pixels
+    int height = 0;
+};
+
+// The float G-buffer of one view, read back as GL stores it (bottom row first).
+struct GBuffer {
+    int width = 0;
+    int height = 0;
+    // Per pixel: range (m), cos(incidence), reflectivity, hit (1) or miss (0).
+    std::vector<float> rgba;
+    // Per pixel: range spread across the pixel's footprint, m (fwidth).
+    std::vector<float> footprint;
+};
+
+}  // namespace sonarsim::render

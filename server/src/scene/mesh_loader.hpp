@@ -1,0 +1,13 @@
+// Loads mesh files through osgDB (obj, stl, dae, ply, osgt, ...).
+#pragma once
+
+#include <osg/Node>
+
+#include <filesystem>
+
+namespace sonarsim::scene {
+
+// Throws SceneError naming the file when osgDB cannot read it.
+osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file);
+
+}  // namespace sonarsim::scene

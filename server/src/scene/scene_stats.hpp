@@ -1,0 +1,12 @@
+#pragma once
+
+#include <osg/Node>
+
+#include <cstddef>
+
+namespace sonarsim::scene {
+
+// Number of triangles the node draws (quads and strips counted as triangles).
+std::size_t countTriangles(osg::Node& node);
+
+}  // namespace sonarsim::scene

@@ -1,0 +1,167 @@
+#include "scene/sdf_world.hpp"
+
+#include <osg/MatrixTransform>
+#include <osg/Uniform>
+
+#include <sdf/Box.hh>
+#include <sdf/Cylinder.hh>
+#include <sdf/Geometry.hh>
+#include <sdf/Link.hh>
+#include <sdf/Mesh.hh>
+#include <sdf/Model.hh>
+#include <sdf/Plane.hh>
+#include <sdf/Root.hh>
+#include <sdf/Sphere.hh>
+#include <sdf/Visual.hh>
+#include <sdf/World.hh>
+
+#include <sstream>
+
+#include "scene/mesh_loader.hpp"
+#include "scene/scene_error.hpp"
+#include "scene/scene_stats.hpp"
+#include "scene/shapes.hpp"
+
+namespace sonarsim::scene {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+osg::Matrixd toMatrix(const Pose& p) {
+    const auto& q = p.Rot();
+    return osg::Matrixd::rotate(osg::Quat(q.X(), q.Y(), q.Z(), q.W())) *
+           osg::Matrixd::translate(p.Pos().X(), p.Pos().Y(), p.Pos().Z());
+}
+
+std::string errorsText(const sdf::Errors& errors) {
+    std::ostringstream os;
+    for (const auto& e : errors) os << "\n  " << e.Message();
+    return os.str();
+}
+
+template <typename T>
+Pose resolvedPose(const T& element, const std::string& context) {
+    Pose pose;
+    const sdf::Errors errors = element.SemanticPose().Resolve(pose);
+    if (!errors.empty()) throw SceneError(context + ": cannot resolve pose:" + errorsText(errors));
+    return pose;
+}
+
+class WorldBuilder {
+public:
+    WorldBuilder(const fs::path& file, const ResourceResolver& resolver) : file_(file), resolver_(resolver) {}
+
+    void addModel(const sdf::Model& model, const Pose& parent, const std::string& scope) {
+        const std::string name = scope + model.Name();
+        const Pose modelPose = parent * resolvedPose(model, where(name));
+        for (uint64_t i = 0; i < model.ModelCount(); ++i)
+            addModel(*model.ModelByIndex(i), modelPose, name + "::");
+        for (uint64_t i = 0; i < model.LinkCount(); ++i) {
+            const sdf::Link& link = *model.LinkByIndex(i);
+            const std::string linkName = name + "::" + link.Name();
+            const Pose linkPose = modelPose * resolvedPose(link, where(linkName));
+            for (uint64_t j = 0; j < link.VisualCount(); ++j) {
+                const sdf::Visual& visual = *link.VisualByIndex(j);
+                const std::string visualName = linkName + "::" + visual.Name();
+                addVisual(visual, linkPose * resolvedPose(visual, where(visualName)), visualName);
+            }
+        }
+    }
+
+    Scene finish() {
+        scene_.triangles = countTriangles(*scene_.root);
+        return scene_;
+    }
+
+private:
+    std::string where(const std::string& name) const { return file_.string() + ": " + name; }
+
+    void addVisual(const sdf::Visual& visual, const Pose& pose, const std::string& name) {
+        osg::ref_ptr<osg::Node> shape = makeShape(*visual.Geom(), name);
+        if (!shape) return;
+        osg::ref_ptr<osg::MatrixTransform> xf = new osg::MatrixTransform(toMatrix(pose));
+        xf->setName(name);
+        xf->addChild(shape);
+        xf->getOrCreateStateSet()->addUniform(
+            new osg::Uniform("reflectivity", static_cast<float>(reflectivity(visual, name))));
+        scene_.root->addChild(xf);
+        ++scene_.visuals;
+    }
+
+    double reflectivity(const sdf::Visual& visual, const std::string& name) const {
+        sdf::ElementPtr e = visual.Element();
+        if (!e || !e->HasElement("sonarsim:reflectivity")) return kDefaultReflectivity;
+        const auto value = e->GetElement("sonarsim:reflectivity")->Get<double>();
+        if (!(value >= 0.0 && value <= 1.0)) {
+            std::ostringstream os;
+            os << where(name) << ": sonarsim:reflectivity must be within [0, 1], got " << value;
+            throw SceneError(os.str());
+        }
+        return value;
+    }
+
+    osg::ref_ptr<osg::Node> makeShape(const sdf::Geometry& geom, const std::string& name) {
+        switch (geom.Type()) {
+            case sdf::GeometryType::BOX: return makeBox(geom.BoxShape()->Size());
+            case sdf::GeometryType::CYLINDER:
+                return makeCylinder(geom.CylinderShape()->Radius(), geom.CylinderShape()->Length());
+            case sdf::GeometryType::SPHERE: return makeSphere(geom.SphereShape()->Radius());
+            case sdf::GeometryType::PLANE: {
+                const sdf::Plane& p = *geom.PlaneShape();
+                return makePlane(p.Normal(), p.Size().X(), p.Size().Y());
+            }
+            case sdf::GeometryType::MESH: return makeMesh(*geom.MeshShape(), name);
+            case sdf::GeometryType::EMPTY: return nullptr;
+            default:
+                throw SceneError(where(name) +
+                                 ": unsupported geometry (supported: box, cylinder, sphere, plane, mesh)");
+        }
+    }
+
+    osg::ref_ptr<osg::Node> makeMesh(const sdf::Mesh& mesh, const std::string& name) {
+        const fs::path base = mesh.FilePath().empty() ? file_.parent_path() : fs::path(mesh.FilePath()).parent_path();
+        fs::path path;
+        try {
+            path = resolver_.resolve(mesh.Uri(), base);
+        } catch (const SceneError& e) {
+            throw SceneError(where(name) + ": " + e.what());
+        }
+        osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(
+            osg::Matrixd::scale(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z()));
+        try {
+            scale->addChild(loadMesh(path));
+        } catch (const SceneError& e) {
+            throw SceneError(where(name) + ": " + e.what());
+        }
+        return scale;
+    }
+
+    fs::path file_;
+    const ResourceResolver& resolver_;
+    Scene scene_{new osg::Group, 0, 0};
+};
+
+}  // namespace
+
+Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver) {
+    if (!fs::is_regular_file(file)) throw SceneError("scene file not found: " + file.string());
+    // libsdformat cannot open relative paths.
+    const fs::path absolute = fs::absolute(file).lexically_normal();
+    sdf::Root root;
+    const sdf::Errors errors = root.Load(absolute.string());
+    if (!errors.empty()) throw SceneError(file.string() + ": invalid SDF:" + errorsText(errors));
+
+    WorldBuilder builder(absolute, resolver);
+    if (root.WorldCount() > 0) {
+        const sdf::World& world = *root.WorldByIndex(0);
+        for (uint64_t i = 0; i < world.ModelCount(); ++i) builder.addModel(*world.ModelByIndex(i), Pose(), "");
+    } else if (root.Model()) {
+        builder.addModel(*root.Model(), Pose(), "");
+    } else {
+        throw SceneError(file.string() + ": no <world> or <model> element");
+    }
+    return builder.finish();
+}
+
+}  // namespace sonarsim::scene

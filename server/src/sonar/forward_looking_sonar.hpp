@@ -1,0 +1,35 @@
+// The forward-looking (multibeam imaging) sonar: turns the G-buffers of its
+// views into a SonarFrame. It knows nothing of GL, sockets or files.
+#pragma once
+
+#include <vector>
+
+#include "render/view_spec.hpp"
+#include "sonar/beam_lut.hpp"
+#include "sonar/fls_config.hpp"
+#include "sonar/range_binner.hpp"
+#include "sonar/sonar_frame.hpp"
+
+namespace sonarsim::sonar {
+
+class ForwardLookingSonar {
+public:
+    explicit ForwardLookingSonar(const FlsConfig& config);  // validates; throws ConfigError
+
+    const FlsConfig& config() const { return config_; }
+    const std::vector<render::ViewSpec>& views() const { return views_; }
+
+    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`.
+    SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
+                         std::uint64_t pingNumber, double timestamp,
+                         BinningStats* stats = nullptr) const;
+
+private:
+    FlsConfig config_;
+    std::vector<render::ViewSpec> views_;
+    std::vector<std::vector<PixelTap>> luts_;
+    std::vector<float> beamAzimuths_;
+    std::vector<float> binRanges_;
+};
+
+}  // namespace sonarsim::sonar

@@ -1,0 +1,28 @@
+// The one internal frame type every sonar kind produces and every output
+// encodes. It mirrors marine_acoustic_msgs' ProjectedSonarImage and PingInfo.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/pose.hpp"
+
+namespace sonarsim::sonar {
+
+struct SonarFrame {
+    std::uint64_t pingNumber = 0;
+    double timestamp = 0.0;    // s, simulation time of transmission
+    Pose sonarPose;            // sonar frame (FLU) in the world (ENU)
+    double soundSpeed = 0.0;   // m/s
+    double beamWidth = 0.0;    // rad, horizontal width of each beam
+    double aperture = 0.0;     // rad, vertical (true-elevation) aperture
+    double binLength = 0.0;    // m, range extent of each bin
+    std::vector<float> beamAzimuths;  // rad, centre of each beam, positive to starboard
+    std::vector<float> binRanges;     // m, centre of each bin
+    std::vector<float> data;          // beams × bins, beam-major: data[beam * bins + bin]
+
+    std::size_t beams() const { return beamAzimuths.size(); }
+    std::size_t bins() const { return binRanges.size(); }
+};
+
+}  // namespace sonarsim::sonar

@@ -1,0 +1,39 @@
+#include "sonar/view_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sonarsim::sonar {
+
+namespace {
+int pixelsFor(double tanHalf, double pitch) {
+    const double n = std::ceil(2.0 * tanHalf / pitch - 1e-9);
+    return static_cast<int>(std::clamp(n, double(ViewPlanRules::kMinPixels),
+                                       double(ViewPlanRules::kMaxPixels)));
+}
+}  // namespace
+
+std::vector<render::ViewSpec> planViews(const FlsConfig& c) {
+    const int n = static_cast<int>(std::ceil(c.fovHorizontal / ViewPlanRules::kMaxViewSpan - 1e-9));
+    const double span = c.fovHorizontal / n;
+    const double pitchH = c.beamWidth() / ViewPlanRules::kColumnsPerBeam;
+    const double pitchV = std::clamp(2.0 * c.binLength() / c.maxRange, pitchH / 2.0, pitchH);
+
+    std::vector<render::ViewSpec> views(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+        render::ViewSpec& v = views[static_cast<size_t>(k)];
+        v.yaw = -c.fovHorizontal / 2.0 + (k + 0.5) * span;
+        v.tanHalfWidth = std::tan(span / 2.0);
+        v.tanHalfHeight = std::tan(c.apertureVertical / 2.0) / std::cos(span / 2.0);
+        if (c.renderSize) {
+            v.width = c.renderSize->width;
+            v.height = c.renderSize->height;
+        } else {
+            v.width = pixelsFor(v.tanHalfWidth, pitchH);
+            v.height = pixelsFor(v.tanHalfHeight, pitchV);
+        }
+    }
+    return views;
+}
+
+}  // namespace sonarsim::sonar

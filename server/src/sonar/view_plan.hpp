@@ -1,0 +1,40 @@
+// How a sonar's field is split into perspective views, and at what resolution.
+//
+// Split rule: n = ceil(fov / 90°) views of equal span. Within one pinhole
+// view a column's angular width shrinks as cos²(azimuth), so 90° keeps edge
+// columns within 2× of the centre; it also covers 180° in two views and 360°
+// in four, which one frustum cannot do at all.
+//
+// Vertical rule: a pinhole view's vertical FOV covers less true elevation at
+// wide azimuths (a ray at elevation θ and local azimuth α meets the image
+// plane at height tan θ / cos α). Each view is therefore opened to
+// tan(aperture/2) / cos(span/2), so the full aperture is covered at its edge
+// beams, and pixels are masked by their true elevation (beam_lut.hpp).
+//
+// Resolution rule, per view: square-ish pixels with an angular pitch at the
+// view centre of
+//   horizontal: beam width / 2 (≥ 2 columns per beam everywhere), and
+//   vertical:   2 · bin length / max range, clamped to [pitch_h / 2, pitch_h],
+// so that a surface at 45° incidence at the far end spreads one pixel over at
+// most about two bins. Each side is at least 8 px and at most 4096 px. Range
+// spread within a pixel is binned from its footprint, so coarse pixels blur
+// rather than leave holes. `FlsConfig::renderSize` overrides the automatic size.
+#pragma once
+
+#include <vector>
+
+#include "render/view_spec.hpp"
+#include "sonar/fls_config.hpp"
+
+namespace sonarsim::sonar {
+
+struct ViewPlanRules {
+    static constexpr double kMaxViewSpan = deg2rad(90.0);
+    static constexpr int kColumnsPerBeam = 2;
+    static constexpr int kMinPixels = 8;
+    static constexpr int kMaxPixels = 4096;
+};
+
+std::vector<render::ViewSpec> planViews(const FlsConfig& config);
+
+}  // namespace sonarsim::sonar
