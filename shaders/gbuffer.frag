@@ -1,25 +1,38 @@
 // G-buffer pass, fragment stage. Writes only per-pixel geometry; all
 // acoustics happen on the CPU from these values.
-//   gbuffer   = (range m, cos(incidence), reflectivity, hit = 1); cleared to 0
-//   footprint = range spread across this pixel, m
+//   gbuffer       = (range m, cos(incidence), reflectivity, hit = 1); cleared to 0
+//   rangeGradient = (d range / d column, d range / d row) at the pixel centre,
+//                   m per pixel, so that the CPU knows the range anywhere
+//                   inside the pixel
 #version 130
 
 uniform float reflectivity;
+// Size of one pixel on the image plane at unit focal length (du, dw).
+uniform vec2 pixelStep;
 
 in vec3 vEye;
 in vec3 vNormal;
 
 out vec4 gbuffer;
-out float footprint;
+out vec2 rangeGradient;
 
 void main()
 {
     float range = length(vEye);
-    // Meshes without normals get the facet normal from screen derivatives.
-    vec3 n = dot(vNormal, vNormal) > 1e-12 ? normalize(vNormal)
-                                            : normalize(cross(dFdx(vEye), dFdy(vEye)));
+    // The facet's own plane, exact within a triangle.
+    vec3 facet = normalize(cross(dFdx(vEye), dFdy(vEye)));
+    // Meshes without normals are shaded with the facet normal.
+    vec3 n = dot(vNormal, vNormal) > 1e-12 ? normalize(vNormal) : facet;
     // Surfaces are two-sided: a ray can see either face of a thin plate.
     float cosIncidence = abs(dot(n, vEye / range));
     gbuffer = vec4(range, cosIncidence, reflectivity, 1.0);
-    footprint = fwidth(range);
+
+    // On the facet's plane the range along the ray d = (u, w, -1) is
+    // r(d) = (n·P)|d| / (n·d) = -P.z |d| at this fragment; its derivative at
+    // the pixel centre is exact and centred, unlike dFdx(range), which is a
+    // one-sided difference over a 2×2 quad and is biased where range curves
+    // fast (grazing incidence).
+    vec3 d = vEye / -vEye.z;
+    float len = length(d);
+    rangeGradient = -vEye.z * (d.xy / len - len * facet.xy / dot(facet, d)) * pixelStep;
 }

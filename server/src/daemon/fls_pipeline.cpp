@@ -11,12 +11,14 @@ namespace sonarsim::daemon {
 render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& c, const std::vector<render::ViewSpec>& views) {
     // A point at range r lies at depth r / |corner ray| or more; the near
     // plane sits at half that for min_range, but no closer than 1 cm, so that
-    // 24-bit depth keeps its precision. The far plane is max_range itself
-    // (depth <= range), with margin for the footprint of the last bin.
+    // 24-bit depth keeps its precision. Depth never exceeds range, but the
+    // far plane sits at 1.5 max_range: at grazing incidence a pixel whose
+    // centre lies beyond max_range still spreads energy into the last bins
+    // (the binner caps a pixel's spread at half its range, so 4/3 suffices).
     double corner = 1.0;
     for (const auto& v : views)
         corner = std::max(corner, std::sqrt(1.0 + v.tanHalfWidth * v.tanHalfWidth + v.tanHalfHeight * v.tanHalfHeight));
-    return {std::max(0.01, 0.5 * c.minRange / corner), 1.01 * c.maxRange};
+    return {std::max(0.01, 0.5 * c.minRange / corner), 1.5 * c.maxRange};
 }
 
 FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,

@@ -1,6 +1,7 @@
 #include "render/gbuffer_renderer.hpp"
 
 #include <osg/Group>
+#include <osg/Uniform>
 #include <osg/Texture2D>
 
 #include <algorithm>
@@ -85,7 +86,7 @@ GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg:
         g.width = v.width;
         g.height = v.height;
         g.rgba.resize(4 * static_cast<size_t>(v.width) * v.height);
-        g.footprint.resize(static_cast<size_t>(v.width) * v.height);
+        g.rangeGradient.resize(2 * static_cast<size_t>(v.width) * v.height);
         gbuffers_.push_back(std::move(g));
     }
 
@@ -112,9 +113,9 @@ GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg:
         cam->setViewport(0, 0, v.width, v.height);
         cam->setRenderTargetImplementation(osg::Camera::FRAME_BUFFER_OBJECT);
         Targets t{floatTarget(v.width, v.height, GL_RGBA32F_ARB, GL_RGBA),
-                  floatTarget(v.width, v.height, GL_R32F, GL_RED)};
+                  floatTarget(v.width, v.height, GL_RG32F, GL_RG)};
         cam->attach(osg::Camera::COLOR_BUFFER0, t.gbuffer.get());
-        cam->attach(osg::Camera::COLOR_BUFFER1, t.footprint.get());
+        cam->attach(osg::Camera::COLOR_BUFFER1, t.rangeGradient.get());
         targets_.push_back(t);
         cam->attach(osg::Camera::DEPTH_BUFFER, GL_DEPTH_COMPONENT24);
         cam->setClearColor(osg::Vec4(0, 0, 0, 0));  // alpha 0 = no hit
@@ -126,6 +127,8 @@ GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg:
         cam->setCullingMode(osg::CullSettings::VIEW_FRUSTUM_CULLING);
         cam->setInheritanceMask(osg::CullSettings::NO_VARIABLES);
         const double n = clip.nearPlane;
+        cam->getOrCreateStateSet()->addUniform(new osg::Uniform(
+            "pixelStep", osg::Vec2(float(2 * v.tanHalfWidth / v.width), float(2 * v.tanHalfHeight / v.height))));
         cam->setProjectionMatrixAsFrustum(-n * v.tanHalfWidth, n * v.tanHalfWidth, -n * v.tanHalfHeight,
                                           n * v.tanHalfHeight, n, clip.farPlane);
         viewer_->addSlave(cam, /*useMastersSceneData=*/true);
@@ -157,7 +160,7 @@ const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, Rende
     if (check) checkProgramLinked();
     for (size_t i = 0; i < views_.size(); ++i) {
         readTexture(state, *targets_[i].gbuffer, GL_RGBA32F_ARB, GL_RGBA, gbuffers_[i].rgba.data(), check);
-        readTexture(state, *targets_[i].footprint, GL_R32F, GL_RED, gbuffers_[i].footprint.data(), check);
+        readTexture(state, *targets_[i].rangeGradient, GL_RG32F, GL_RG, gbuffers_[i].rangeGradient.data(), check);
     }
     // OSG must re-apply its own texture bindings next frame.
     state.dirtyAllAttributes();

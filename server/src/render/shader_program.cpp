@@ -27,7 +27,7 @@ osg::ref_ptr<osg::Program> loadGBufferProgram(const std::filesystem::path& dir) 
     program->addShader(readShader(osg::Shader::FRAGMENT, dir / "gbuffer.frag"));
     // The fragment outputs' names are part of the shader contract.
     program->addBindFragDataLocation("gbuffer", 0);
-    program->addBindFragDataLocation("footprint", 1);
+    program->addBindFragDataLocation("rangeGradient", 1);
     return program;
 }
 

@@ -22,8 +22,8 @@ struct GBuffer {
     int height = 0;
     // Per pixel: range (m), cos(incidence), reflectivity, hit (1) or miss (0).
     std::vector<float> rgba;
-    // Per pixel: range spread across the pixel's footprint, m (fwidth).
-    std::vector<float> footprint;
+    // Per pixel: d range / d column and d range / d row, m per pixel.
+    std::vector<float> rangeGradient;
 };
 
 }  // namespace sonarsim::render

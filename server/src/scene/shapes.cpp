@@ -39,8 +39,11 @@ osg::ref_ptr<osg::Node> makePlane(const Vec3& normal, double sizeX, double sizeY
     auto vec = [](const Vec3& p) { return osg::Vec3(float(p.X()), float(p.Y()), float(p.Z())); };
     osg::ref_ptr<osg::Vec3Array> verts = new osg::Vec3Array;
     for (const Vec3& p : {-a - b, a - b, a + b, -a + b}) verts->push_back(vec(p));
-    osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array(osg::Array::BIND_OVERALL);
-    normals->push_back(vec(n));
+    // Per-vertex, not BIND_OVERALL: an overall normal goes through GL's
+    // "current normal", which OSG caches per osg::State and so can inherit a
+    // stale value from an earlier renderer on the same context.
+    osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array(osg::Array::BIND_PER_VERTEX, 4);
+    for (auto& normal : *normals) normal = vec(n);
     osg::ref_ptr<osg::Geometry> geom = new osg::Geometry;
     geom->setVertexArray(verts);
     geom->setNormalArray(normals);

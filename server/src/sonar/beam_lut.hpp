@@ -5,12 +5,13 @@
 // image-plane coordinates (u, v) at unit focal length, so that energy does
 // not depend on how the field was split into views or pixels.
 //
-// Pixels are not points: one that straddles a beam edge is split between the
+// Pixels are not points. One that straddles a beam edge is split between the
 // two beams, and one that straddles the edge of the vertical aperture keeps
-// only its part inside, each in proportion to the angle it spans on either
-// side (true azimuth and true elevation). Without this, beams alternately
-// get 2 and 3 columns and the image shows radial stripes; and the aperture
-// edge is a staircase.
+// only its part inside; each tap records which part of the pixel it is, so
+// that the binner can take that part's own range from the range gradient.
+// Without this, beams alternately get 2 and 3 columns (radial stripes), the
+// aperture edge is a staircase, and at grazing incidence the returns at the
+// aperture edges smear by a whole pixel's range spread.
 #pragma once
 
 #include <cstdint>
@@ -21,21 +22,25 @@
 
 namespace sonarsim::sonar {
 
+// The part of a pixel that falls in one beam and inside the aperture. The
+// offsets and widths are in pixel units, relative to the pixel centre.
 struct PixelTap {
     std::uint32_t pixel;  // index into the view's G-buffer (row-major, bottom row first)
     std::uint32_t beam;
-    float solidAngle;     // sr, the part of the pixel that falls in this beam
+    float solidAngle;     // sr, of this part
+    float colCentre, colWidth;
+    float rowCentre, rowWidth;
 };
 
 struct PixelRay {
     double azimuth;    // rad, positive to starboard, through the pixel centre
     double elevation;  // rad, true elevation, through the pixel centre
     double solidAngle; // sr
-    double azimuthLo, azimuthHi;      // bearings of the pixel's left and right edges
-    double elevationLo, elevationHi;  // true elevations of its bottom and top edges (at the centre column)
+    double u, w;       // image-plane coordinates of the centre at unit focal length
+    double du, dw;     // pixel size in the image plane
 };
 
-// The ray through the centre of pixel (col, row) of `view`, and its extent.
+// The ray through the centre of pixel (col, row) of `view`.
 PixelRay pixelRay(const render::ViewSpec& view, int col, int row);
 
 // The taps of every pixel of `view` that falls, wholly or partly, inside the

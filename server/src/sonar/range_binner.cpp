@@ -30,18 +30,21 @@ BinningStats accumulate(const render::GBuffer& g, const std::vector<PixelTap>& t
                         const RangeWindow& w, std::vector<float>& data) {
     BinningStats stats;
     const float* px = g.rgba.data();
-    const float* fp = g.footprint.data();
+    const float* grad = g.rangeGradient.data();
     for (const PixelTap& t : taps) {
         const float* p = px + 4 * static_cast<size_t>(t.pixel);
         if (p[3] == 0.0f) continue;
-        const double range = p[0];
         const double cosInc = p[1];
         const double mu = p[2];
-        // A linearised footprint is only meaningful while it is small against
-        // the range itself; at grazing incidence fwidth() grows without bound.
-        const double spread = std::min<double>(fp[t.pixel], 0.5 * range);
-        if (!std::isfinite(range) || !std::isfinite(cosInc) || !std::isfinite(mu) ||
-            !std::isfinite(spread) || spread < 0.0) {
+        const double gCol = grad[2 * static_cast<size_t>(t.pixel)];
+        const double gRow = grad[2 * static_cast<size_t>(t.pixel) + 1];
+        // The range at the tap's centre and its spread over the tap. A
+        // linearised range is only meaningful while the spread is small
+        // against the range itself; at grazing incidence it grows unbounded.
+        const double range = p[0] + gCol * t.colCentre + gRow * t.rowCentre;
+        const double spread =
+            std::min(std::abs(gCol) * t.colWidth + std::abs(gRow) * t.rowWidth, 0.5 * static_cast<double>(p[0]));
+        if (!std::isfinite(range) || !std::isfinite(cosInc) || !std::isfinite(mu) || !std::isfinite(spread)) {
             ++stats.rejected;
             continue;
         }

@@ -1,10 +1,10 @@
 // Accumulates G-buffer pixels into beam × bin energy.
 //
-// Each pixel's energy is spread uniformly over the range interval its
-// footprint covers, [r − s/2, r + s/2] with s the range spread across the
-// pixel, and split between the bins by overlap. Energy is summed, never
-// averaged, so a bigger target returns more; and no bin is left empty just
-// because no pixel centre fell into it.
+// Each tap (the part of a pixel in one beam and inside the aperture) spreads
+// its energy uniformly over the range interval that part covers, taken from
+// the pixel's range and range gradient, and splits it between the bins by
+// overlap. Energy is summed, never averaged, so a bigger target returns
+// more; and no bin is left empty just because no pixel centre fell into it.
 #pragma once
 
 #include <cstdint>

@@ -16,21 +16,24 @@ int pixelsFor(double tanHalf, double pitch) {
 std::vector<render::ViewSpec> planViews(const FlsConfig& c) {
     const int n = static_cast<int>(std::ceil(c.fovHorizontal / ViewPlanRules::kMaxViewSpan - 1e-9));
     const double span = c.fovHorizontal / n;
-    const double pitchH = c.beamWidth() / ViewPlanRules::kColumnsPerBeam;
-    const double pitchV = std::clamp(2.0 * c.binLength() / c.maxRange, pitchH / 2.0, pitchH);
+    const double tanHalfWidth = std::tan(span / 2.0);
+    const double tanHalfHeight = std::tan(c.apertureVertical / 2.0) / std::cos(span / 2.0);
+    double pitch = std::min(c.beamWidth() / ViewPlanRules::kColumnsPerBeam, 2.0 * c.binLength() / c.maxRange);
+    const double pixels = (2.0 * tanHalfWidth / pitch) * (2.0 * tanHalfHeight / pitch);
+    if (pixels > ViewPlanRules::kMaxPixelsPerView) pitch *= std::sqrt(pixels / ViewPlanRules::kMaxPixelsPerView);
 
     std::vector<render::ViewSpec> views(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
         render::ViewSpec& v = views[static_cast<size_t>(k)];
         v.yaw = -c.fovHorizontal / 2.0 + (k + 0.5) * span;
-        v.tanHalfWidth = std::tan(span / 2.0);
-        v.tanHalfHeight = std::tan(c.apertureVertical / 2.0) / std::cos(span / 2.0);
+        v.tanHalfWidth = tanHalfWidth;
+        v.tanHalfHeight = tanHalfHeight;
         if (c.renderSize) {
             v.width = c.renderSize->width;
             v.height = c.renderSize->height;
         } else {
-            v.width = pixelsFor(v.tanHalfWidth, pitchH);
-            v.height = pixelsFor(v.tanHalfHeight, pitchV);
+            v.width = pixelsFor(tanHalfWidth, pitch);
+            v.height = pixelsFor(tanHalfHeight, pitch);
         }
     }
     return views;

@@ -11,14 +11,17 @@
 // tan(aperture/2) / cos(span/2), so the full aperture is covered at its edge
 // beams, and pixels are masked by their true elevation (beam_lut.hpp).
 //
-// Resolution rule, per view: square-ish pixels with an angular pitch at the
-// view centre of
-//   horizontal: beam width / 2 (≥ 2 columns per beam everywhere), and
-//   vertical:   2 · bin length / max range, clamped to [pitch_h / 2, pitch_h],
-// so that a surface at 45° incidence at the far end spreads one pixel over at
-// most about two bins. Each side is at least 8 px and at most 4096 px. Range
-// spread within a pixel is binned from its footprint, so coarse pixels blur
-// rather than leave holes. `FlsConfig::renderSize` overrides the automatic size.
+// Resolution rule, per view: square pixels whose angular pitch at the view
+// centre is the smaller of
+//   beam width / 2                 (at least 2 columns per beam everywhere), and
+//   2 · bin length / max range     (a pixel spans at most 2 bins cross-range
+//                                   at max range, which bounds how far the
+//                                   rectangular pixels stray from the curved
+//                                   aperture edges),
+// then coarsened uniformly if a view would exceed 4 Mpx, and kept within
+// 8..4096 px a side. Range within a pixel is binned from its range gradient,
+// so coarse pixels blur rather than leave holes. `FlsConfig::renderSize`
+// overrides the automatic size.
 #pragma once
 
 #include <vector>
@@ -33,6 +36,7 @@ struct ViewPlanRules {
     static constexpr int kColumnsPerBeam = 2;
     static constexpr int kMinPixels = 8;
     static constexpr int kMaxPixels = 4096;
+    static constexpr double kMaxPixelsPerView = 4.0 * 1024 * 1024;
 };
 
 std::vector<render::ViewSpec> planViews(const FlsConfig& config);

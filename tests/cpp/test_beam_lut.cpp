@@ -1,0 +1,93 @@
+// Pixel-to-beam mapping and solid-angle weights, against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "sonar/beam_lut.hpp"
+#include "sonar/view_plan.hpp"
+
+using namespace sonarsim;
+
+namespace {
+
+sonar::FlsConfig fls(double fovDeg, double apertureDeg, int beams) {
+    sonar::FlsConfig c;
+    c.fovHorizontal = deg2rad(fovDeg);
+    c.apertureVertical = deg2rad(apertureDeg);
+    c.beams = beams;
+    return c;
+}
+
+std::vector<double> solidAnglePerBeam(const sonar::FlsConfig& c) {
+    std::vector<double> omega(static_cast<size_t>(c.beams), 0.0);
+    for (const auto& v : sonar::planViews(c))
+        for (const auto& t : sonar::buildBeamLut(v, c)) omega[t.beam] += t.solidAngle;
+    return omega;
+}
+
+}  // namespace
+
+// A beam Δφ wide with true elevations ±θ subtends Δφ · 2 sin θ steradians,
+// whatever its azimuth: the same at the edge beams as at the centre.
+TEST(BeamLut, EachBeamSubtendsItsAnalyticSolidAngle) {
+    const std::tuple<double, double, int> cases[] = {
+        {120, 20, 256}, {1, 1, 1}, {180, 30, 64}, {360, 10, 90}, {90, 60, 1024}, {45, 120, 8}};
+    for (const auto& [fov, aperture, beams] : cases) {
+        const auto c = fls(fov, aperture, beams);
+        const double expected = c.beamWidth() * 2 * std::sin(c.apertureVertical / 2);
+        const auto omega = solidAnglePerBeam(c);
+        for (int b = 0; b < beams; ++b)
+            EXPECT_NEAR(omega[static_cast<size_t>(b)] / expected, 1.0, 0.01)
+                << "fov " << fov << " aperture " << aperture << " beam " << b << "/" << beams;
+    }
+}
+
+TEST(BeamLut, PixelRaysAreTrueAnglesOfTheViewGeometry) {
+    render::ViewSpec v{deg2rad(30), std::tan(deg2rad(45)), 0.5, 4, 2};
+    const auto r = sonar::pixelRay(v, 3, 1);  // u = 0.75, w = 0.25
+    EXPECT_NEAR(r.azimuth, deg2rad(30) + std::atan(0.75), 1e-12);
+    EXPECT_NEAR(r.elevation, std::atan2(0.25, std::sqrt(1 + 0.75 * 0.75)), 1e-12);
+    EXPECT_NEAR(r.solidAngle, 0.5 * 0.5 / std::pow(1 + 0.5625 + 0.0625, 1.5), 1e-12);
+}
+
+TEST(BeamLut, APixelStraddlingABeamEdgeIsSplitInProportion) {
+    // One view, 2 beams of 45°: the centre column pair straddles nothing,
+    // but with 3 columns the middle one is cut in half by the beam edge.
+    auto c = fls(90, 10, 2);
+    c.renderSize = sonar::RenderSize{3, 8};
+    const auto views = sonar::planViews(c);
+    const auto taps = sonar::buildBeamLut(views[0], c);
+    std::map<std::pair<uint32_t, uint32_t>, double> w;
+    for (const auto& t : taps) w[{t.pixel % 3, t.beam}] += t.solidAngle;
+    using Key = std::pair<uint32_t, uint32_t>;
+    EXPECT_EQ(w.count(Key{0, 1}), 0u);
+    EXPECT_EQ(w.count(Key{2, 0}), 0u);
+    const double left = w[Key{1, 0}], right = w[Key{1, 1}];
+    EXPECT_GT(left, 0.0);
+    EXPECT_NEAR(left, right, 1e-9);
+    // Each half records which half of the pixel it is.
+    for (const auto& t : taps)
+        if (t.pixel % 3 == 1) {
+            EXPECT_NEAR(t.colWidth, 0.5, 1e-6);
+            EXPECT_NEAR(t.colCentre, t.beam == 0 ? -0.25 : 0.25, 1e-6);
+        }
+}
+
+TEST(BeamLut, APixelStraddlingTheApertureEdgeKeepsOnlyItsInsidePart) {
+    // 2 rows over an aperture opened exactly to ±5° at the centre column:
+    // with 3 rows, the top and bottom rows are partly outside.
+    auto c = fls(10, 10, 1);
+    c.renderSize = sonar::RenderSize{1, 3};
+    auto views = sonar::planViews(c);
+    views[0].tanHalfHeight = 1.5 * std::tan(deg2rad(5)) / (1.0 / 3 * 1.5 + 0.5) ;  // 2 rows and a half inside
+    const auto taps = sonar::buildBeamLut(views[0], c);
+    ASSERT_EQ(taps.size(), 3u);
+    for (const auto& t : taps) {
+        if (t.pixel == 1) EXPECT_FLOAT_EQ(t.rowWidth, 1.0f);
+        else {
+            EXPECT_LT(t.rowWidth, 1.0f);
+            EXPECT_NEAR(t.rowCentre, t.pixel == 0 ? 0.5 - t.rowWidth / 2 : -0.5 + t.rowWidth / 2, 1e-6);
+        }
+    }
+}

@@ -1,0 +1,234 @@
+// End-to-end FLS frames on the real renderer (llvmpipe on CPU), checked
+// against geometry worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "test_support.hpp"
+
+using namespace sonarsim;
+using namespace sonarsim::test;
+
+namespace {
+
+const std::string kSeabed = model("seabed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>", 0.3);
+
+sonar::FlsConfig demoFls() { return sonar::FlsConfig{}; }  // 120° × 20°, 256 beams, 500 bins, 0.5–50 m
+
+// Sonar at `altitude` above the origin, facing +x, tilted down by `tiltDeg`.
+Pose sonarAt(double altitude, double tiltDeg) { return Pose(0, 0, altitude, 0, deg2rad(tiltDeg), 0); }
+
+int firstNonZeroBin(const sonar::SonarFrame& f, size_t beam) {
+    for (size_t k = 0; k < f.bins(); ++k)
+        if (f.data[beam * f.bins() + k] > 0) return static_cast<int>(k);
+    return -1;
+}
+
+int lastNonZeroBin(const sonar::SonarFrame& f, size_t beam) {
+    for (size_t k = f.bins(); k-- > 0;)
+        if (f.data[beam * f.bins() + k] > 0) return static_cast<int>(k);
+    return -1;
+}
+
+int binOf(const sonar::FlsConfig& c, double range) {
+    return static_cast<int>(std::floor((range - c.minRange) / c.binLength()));
+}
+
+// Range to a flat bed `h` below along bearing φ and true elevation θ, for a
+// sonar pitched down by τ: the ray's downward component is
+// cos θ cos φ sin τ − sin θ cos τ.
+double bedRange(double h, double tau, double phi, double theta) {
+    const double down = std::cos(theta) * std::cos(phi) * std::sin(tau) - std::sin(theta) * std::cos(tau);
+    return down > 0 ? h / down : INFINITY;
+}
+
+void expectBedEdges(const sonar::SonarFrame& f, const sonar::FlsConfig& c, double h, double tau) {
+    const double half = c.apertureVertical / 2;
+    for (size_t b = 0; b < f.beams(); ++b) {
+        const double lo = -c.fovHorizontal / 2 + b * c.beamWidth(), hi = lo + c.beamWidth();
+        // Within a beam the nearest return is at the bearing closest to 0,
+        // and the farthest at the bearing farthest from it.
+        const double nearPhi = (lo <= 0 && hi >= 0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+        const double farPhi = std::max(std::abs(lo), std::abs(hi));
+        const double first = bedRange(h, tau, nearPhi, -half);
+        const double last = bedRange(h, tau, farPhi, half);
+        if (first >= c.maxRange) {
+            EXPECT_EQ(firstNonZeroBin(f, b), -1) << "beam " << b;
+            continue;
+        }
+        EXPECT_NEAR(firstNonZeroBin(f, b), binOf(c, first), 1) << "beam " << b << " first return at " << first << " m";
+        if (last < c.maxRange)
+            EXPECT_NEAR(lastNonZeroBin(f, b), binOf(c, last), 1) << "beam " << b << " last return at " << last << " m";
+    }
+}
+
+}  // namespace
+
+TEST(FlsRender, FlatSeabedReturnsStartAndEndWhereGeometrySays) {
+    // 5 m altitude, 20° down, ±10° true elevation: 10 m at the centre beam
+    // and 15.1 m at the edge beams (±60°); the far edge is 28.8 m at the centre.
+    const auto c = demoFls();
+    const auto r = renderWorld(world(kSeabed), c, sonarAt(5, 20));
+    expectBedEdges(r.frame, c, 5, deg2rad(20));
+    EXPECT_NEAR(firstNonZeroBin(r.frame, 128), binOf(c, 10.0), 1);
+    EXPECT_NEAR(firstNonZeroBin(r.frame, 0), binOf(c, 5 / (std::sin(deg2rad(10)) * std::cos(deg2rad(20)) +
+                                                             std::cos(deg2rad(10)) * std::cos(deg2rad(60 - 120.0 / 256)) * std::sin(deg2rad(20)))), 1);
+}
+
+TEST(FlsRender, WideFieldsCoverTheTrueApertureInEveryBeam) {
+    // Level sonar: every beam's first return is at h / sin(θ) whatever its bearing.
+    for (double fov : {180.0, 360.0}) {
+        sonar::FlsConfig c;
+        c.fovHorizontal = deg2rad(fov);
+        c.beams = 90;
+        const auto r = renderWorld(world(kSeabed), c, sonarAt(5, 0));
+        const int expected = binOf(c, 5 / std::sin(deg2rad(10)));
+        for (size_t b = 0; b < r.frame.beams(); ++b) {
+            EXPECT_NEAR(firstNonZeroBin(r.frame, b), expected, 1) << fov << "° beam " << b;
+            EXPECT_EQ(lastNonZeroBin(r.frame, b), static_cast<int>(c.bins) - 1) << fov << "° beam " << b;
+        }
+    }
+}
+
+TEST(FlsRender, APlaneAtNormalIncidencePutsItsEnergyInTheExpectedBin) {
+    // A wall 20.05 m ahead, a 2° × 2° single beam: ranges 20.050–20.056 m,
+    // all inside bin 200 (20.0–20.1 m).
+    sonar::FlsConfig c;
+    c.fovHorizontal = c.apertureVertical = deg2rad(2);
+    c.beams = 1;
+    c.minRange = 0;
+    c.maxRange = 50;
+    const double mu = 0.7;
+    const auto r = renderWorld(world(model("wall", "20.15 0 0 0 0 0", "<box><size>0.2 50 50</size></box>", mu)), c,
+                               sonarAt(0, 0));
+    const double total = beamEnergy(r.frame, 0);
+    EXPECT_GT(r.frame.data[200], 0.99 * total);
+    // Σ μ cos ψ dΩ over the beam, with cos ψ = cos θ cos φ for this wall.
+    const double half = deg2rad(1);
+    const double expected = mu * 2 * std::sin(half) * (half + std::sin(2 * half) / 2);
+    EXPECT_NEAR(total / expected, 1.0, 0.01);
+}
+
+TEST(FlsRender, BeamEdgesMatchTheConfiguredAzimuths) {
+    // A wall 20 m ahead covering every bearing up to 15° starboard, which
+    // is the edge between beams 159 and 160 of 256 over 120°. For a wall
+    // normal to x, cos ψ = cos θ cos φ, so beam [φ0, φ1] returns
+    // μ (sin φ1 − sin φ0)(θ + sin 2θ / 2) for a half-aperture θ.
+    sonar::FlsConfig c = demoFls();
+    c.minRange = 0;
+    const double edge = deg2rad(15);
+    const double yEdge = -20 * std::tan(edge);
+    const double width = 300 - yEdge;
+    const std::string wall = model("wall", "20.5 " + std::to_string(yEdge + width / 2) + " 0 0 0 0",
+                                   "<box><size>1 " + std::to_string(width) + " 60</size></box>", 1.0);
+    const auto r = renderWorld(world(wall), c, sonarAt(0, 0));
+    const double half = c.apertureVertical / 2;
+    auto expected = [&](double phi0, double phi1) { return (std::sin(phi1) - std::sin(phi0)) * (half + std::sin(2 * half) / 2); };
+    for (int b = 0; b < c.beams; ++b) {
+        const double lo = -c.fovHorizontal / 2 + b * c.beamWidth(), hi = lo + c.beamWidth();
+        const double e = beamEnergy(r.frame, static_cast<size_t>(b));
+        if (b <= 158) EXPECT_NEAR(e / expected(lo, hi), 1.0, 0.01) << "beam " << b;
+        if (b >= 161) EXPECT_EQ(e, 0.0) << "beam " << b;
+    }
+    // The two beams at the edge share what the one straddling column gives.
+    const double e159 = beamEnergy(r.frame, 159), e160 = beamEnergy(r.frame, 160);
+    const double full = expected(edge - c.beamWidth(), edge);
+    EXPECT_NEAR(e159 + e160, full, full / 2);
+    EXPECT_LT(e160, full / 2);
+}
+
+TEST(FlsRender, GBufferHoldsUnclampedRangeCosineAndReflectivity) {
+    sonar::FlsConfig c = demoFls();
+    // 15 m ahead: every ray of the 120° × 20° field hits it within 31 m.
+    const auto r = renderWorld(world(model("wall", "15.1 0 0 0 0 0", "<box><size>0.2 200 200</size></box>", 0.25)), c,
+                               sonarAt(0, 0));
+    size_t hits = 0;
+    for (size_t i = 0; i < r.views.size(); ++i) {
+        const auto& v = r.views[i];
+        const auto& g = r.gbuffers[i];
+        for (int row = 0; row < v.height; ++row)
+            for (int col = 0; col < v.width; ++col) {
+                const auto ray = sonar::pixelRay(v, col, row);
+                const double dirX = std::cos(ray.elevation) * std::cos(ray.azimuth);
+                const float* p = &g.rgba[4 * static_cast<size_t>(row * v.width + col)];
+                ASSERT_EQ(p[3], 1.0f);
+                EXPECT_NEAR(p[0], 15.0 / dirX, 2e-4 * p[0]) << "view " << i << " px " << col << "," << row;
+                EXPECT_NEAR(p[1], dirX, 1e-4);
+                EXPECT_EQ(p[2], 0.25f);
+                EXPECT_GT(p[0], 1.0f);
+                ++hits;
+            }
+    }
+    EXPECT_GT(hits, 0u);
+}
+
+TEST(FlsRender, ImageRowsAndColumnsKeepTheirTrueDirections) {
+    // A box up and to starboard must appear only in pixels whose rays point
+    // up and to starboard: catches flipped rows, mirrored columns, wrong yaw.
+    sonar::FlsConfig c = demoFls();
+    c.apertureVertical = deg2rad(40);
+    const auto r = renderWorld(world(model("box", "15 -4 2.5 0 0 0", "<box><size>1 1 1</size></box>")), c, sonarAt(0, 0));
+    size_t hits = 0;
+    for (size_t i = 0; i < r.views.size(); ++i)
+        for (int row = 0; row < r.views[i].height; ++row)
+            for (int col = 0; col < r.views[i].width; ++col)
+                if (r.gbuffers[i].rgba[4 * static_cast<size_t>(row * r.views[i].width + col) + 3] > 0) {
+                    const auto ray = sonar::pixelRay(r.views[i], col, row);
+                    EXPECT_NEAR(rad2deg(ray.azimuth), rad2deg(std::atan2(4, 15)), 3.0);
+                    EXPECT_NEAR(rad2deg(ray.elevation), rad2deg(std::atan2(2.5, std::hypot(15, 4))), 3.0);
+                    ++hits;
+                }
+    EXPECT_GT(hits, 10u);
+}
+
+TEST(FlsRender, AnEmptySceneGivesAnAllZeroFrameWithoutNaN) {
+    const auto r = renderWorld(world(""), demoFls(), sonarAt(5, 20));
+    ASSERT_EQ(r.frame.data.size(), 256u * 500u);
+    for (float v : r.frame.data) ASSERT_EQ(v, 0.0f);
+}
+
+TEST(FlsRender, ALargerTargetOfTheSameMaterialReturnsMoreEnergy) {
+    // A Lambertian sphere of radius R at distance d (R ≪ d) returns
+    // μ · (2/3) π R² / d²: the mean of cos ψ over its disc is 2/3.
+    sonar::FlsConfig c = demoFls();
+    auto energy = [&](double radius) {
+        const auto r = renderWorld(world(model("ball", "20 0 0 0 0 0", "<sphere><radius>" + std::to_string(radius) + "</radius></sphere>", 0.5)),
+                                   c, sonarAt(0, 0));
+        double e = 0;
+        for (float v : r.frame.data) e += v;
+        return e;
+    };
+    const double small = energy(0.5), large = energy(1.0);
+    EXPECT_NEAR(small / (0.5 * 2.0 / 3.0 * kPi * 0.25 / 400), 1.0, 0.03);
+    EXPECT_NEAR(large / (0.5 * 2.0 / 3.0 * kPi * 1.0 / 400), 1.0, 0.03);
+    EXPECT_GT(large, 3.5 * small);
+}
+
+TEST(FlsRender, TheSameSceneAndPoseGiveByteIdenticalFrames) {
+    const auto a = renderWorld(world(kSeabed), demoFls(), sonarAt(5, 20));
+    const auto b = renderWorld(world(kSeabed), demoFls(), sonarAt(5, 20));
+    ASSERT_EQ(a.frame.data.size(), b.frame.data.size());
+    EXPECT_EQ(0, std::memcmp(a.frame.data.data(), b.frame.data.data(), a.frame.data.size() * sizeof(float)));
+}
+
+TEST(FlsRender, FrameCarriesItsGeometryAndMetadata) {
+    const auto c = demoFls();
+    const Pose pose = sonarAt(5, 20);
+    const auto r = renderWorld(world(""), c, pose);
+    ASSERT_EQ(r.frame.beams(), 256u);
+    ASSERT_EQ(r.frame.bins(), 500u);
+    EXPECT_NEAR(r.frame.beamAzimuths.front(), deg2rad(-60 + 120.0 / 512), 1e-6);
+    EXPECT_NEAR(r.frame.beamAzimuths.back(), deg2rad(60 - 120.0 / 512), 1e-6);
+    EXPECT_NEAR(r.frame.binRanges.front(), 0.5 + 49.5 / 1000, 1e-5);
+    EXPECT_NEAR(r.frame.binRanges.back(), 50 - 49.5 / 1000, 1e-5);
+    EXPECT_EQ(r.frame.soundSpeed, 1500.0);
+    EXPECT_EQ(r.frame.sonarPose, pose);
+}
+
+TEST(FlsRender, TheContextIsACompatibilityProfileOnARealRenderer) {
+    const auto& info = context().info();
+    EXPECT_FALSE(info.version.empty());
+    EXPECT_NE(info.version.find("Compatibility"), std::string::npos) << info.version;
+    EXPECT_FALSE(info.renderer.empty());
+}

@@ -1,0 +1,89 @@
+// Helpers shared by the C++ tests: temporary files, one GL context per
+// process, and rendering a frame from SDF text.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "daemon/fls_pipeline.hpp"
+#include "daemon/install_paths.hpp"
+#include "gl/headless_context.hpp"
+#include "scene/sdf_world.hpp"
+
+namespace sonarsim::test {
+
+class TempDir {
+public:
+    TempDir() {
+        std::random_device rd;
+        path_ = std::filesystem::temp_directory_path() / ("sonarsim-test-" + std::to_string(rd()));
+        std::filesystem::create_directories(path_);
+    }
+    ~TempDir() { std::filesystem::remove_all(path_); }
+    const std::filesystem::path& path() const { return path_; }
+
+    std::filesystem::path write(const std::string& name, const std::string& text) const {
+        const auto p = path_ / name;
+        std::filesystem::create_directories(p.parent_path());
+        std::ofstream(p) << text;
+        return p;
+    }
+
+private:
+    std::filesystem::path path_;
+};
+
+inline std::filesystem::path dataDir() {
+    const char* env = std::getenv("SONARSIM_TEST_DATA");
+    return env ? env : SONARSIM_SOURCE_DIR "/tests/data";
+}
+
+// The real renderer: EGL device when a GPU exists, else Mesa llvmpipe.
+inline gl::HeadlessContext& context() {
+    static std::unique_ptr<gl::HeadlessContext> ctx = gl::createContext(gl::Backend::Auto);
+    return *ctx;
+}
+
+// An SDF 1.9 world with the sonarsim namespace declared, around `models`.
+inline std::string world(const std::string& models) {
+    return "<?xml version=\"1.0\"?>\n<sdf version=\"1.9\" xmlns:sonarsim=\"urn:sonarsim:sdf\">"
+           "<world name=\"w\">" + models + "</world></sdf>\n";
+}
+
+// A static model with one visual.
+inline std::string model(const std::string& name, const std::string& pose, const std::string& geometry,
+                         double reflectivity = 1.0) {
+    return "<model name=\"" + name + "\"><static>true</static><pose>" + pose +
+           "</pose><link name=\"link\"><visual name=\"visual\"><geometry>" + geometry +
+           "</geometry><sonarsim:reflectivity>" + std::to_string(reflectivity) +
+           "</sonarsim:reflectivity></visual></link></model>";
+}
+
+struct Rendered {
+    sonar::SonarFrame frame;
+    std::vector<render::GBuffer> gbuffers;
+    std::vector<render::ViewSpec> views;
+};
+
+inline Rendered renderWorld(const std::string& sdf, const sonar::FlsConfig& config, const Pose& sonarPose) {
+    TempDir dir;
+    const auto file = dir.write("world.sdf", sdf);
+    const scene::Scene scene = scene::loadSdfWorld(file, scene::ResourceResolver());
+    daemon::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), config);
+    Rendered r;
+    r.frame = pipeline.ping(sonarPose, 0.0);
+    r.gbuffers = pipeline.gbuffers();
+    r.views = pipeline.sonar().views();
+    return r;
+}
+
+inline double beamEnergy(const sonar::SonarFrame& f, size_t beam) {
+    double e = 0;
+    for (size_t k = 0; k < f.bins(); ++k) e += f.data[beam * f.bins() + k];
+    return e;
+}
+
+}  // namespace sonarsim::test
