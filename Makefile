@@ -1,0 +1,56 @@
+# sonarsim: `make run` and `make test` set up everything on Debian 12.
+#
+#   make deps   install missing Debian packages and the Python virtualenv
+#   make build  deps, then configure and build the C++ daemon and tests
+#   make run    build, then render the demo scene once and write its image
+#   make test   build, then run every C++ (ctest) and Python (pytest) test
+#   make bench  build, then time the demo frame; results in reports/bench/
+
+BUILD   ?= build
+VENV    ?= .venv
+PYTHON  ?= python3
+OUT     ?= out
+JOBS    ?= $(shell nproc)
+SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+PACKAGES := $(shell sed -e 's/\#.*//' docker/debian-packages.txt)
+
+.PHONY: all deps apt-deps build run test bench clean
+
+all: build
+
+# Idempotent: asks dpkg what is missing and installs only that.
+apt-deps:
+	@missing=$$(for p in $(PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	    echo "Installing Debian packages:" $$missing; \
+	    $(SUDO) apt-get update -qq && \
+	    DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+$(VENV)/.installed: clients/python/pyproject.toml | apt-deps
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e 'clients/python[test]'
+	touch $@
+
+deps: apt-deps $(VENV)/.installed
+
+$(BUILD)/build.ninja: server/CMakeLists.txt | apt-deps
+	cmake -S server -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	$(BUILD)/sonarsimd --once --out $(OUT)/demo_fls.png --out $(OUT)/demo_fls.npy
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	SONARSIM_BUILD_DIR=$(abspath $(BUILD)) $(VENV)/bin/python -m pytest tests/python
+
+bench: build
+	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench
+
+clean:
+	rm -rf $(BUILD) $(OUT)

@@ -1,0 +1,59 @@
+"""Frames written by ``sonarsimd --once --out FRAME.npy``.
+
+FRAME.npy holds the data, float32, shape (beams, bins), beam-major; FRAME.npy.json
+holds the metadata in SI units (see protocol/README.md).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Frame:
+    data: np.ndarray            # (beams, bins) float32
+    beam_azimuths: np.ndarray   # rad, positive to starboard
+    bin_ranges: np.ndarray      # m, bin centres
+    ping_number: int
+    timestamp: float            # s
+    sound_speed: float          # m/s
+    beam_width: float           # rad
+    aperture: float             # rad
+    bin_length: float           # m
+    position: tuple             # sonar in the world (ENU), m
+    orientation_wxyz: tuple     # sonar (FLU) in the world
+
+    @property
+    def beams(self) -> int:
+        return self.data.shape[0]
+
+    @property
+    def bins(self) -> int:
+        return self.data.shape[1]
+
+
+def read_frame(path: str | Path) -> Frame:
+    """Read FRAME.npy and its FRAME.npy.json sidecar."""
+    path = Path(path)
+    meta = json.loads(Path(str(path) + ".json").read_text())
+    data = np.load(path, allow_pickle=False)
+    if data.dtype != np.float32 or data.shape != tuple(meta["shape"]):
+        raise ValueError(f"{path}: expected float32 {tuple(meta['shape'])}, got {data.dtype} {data.shape}")
+    pose = meta["sonar_pose"]
+    return Frame(
+        data=data,
+        beam_azimuths=np.asarray(meta["beam_azimuths"], dtype=np.float64),
+        bin_ranges=np.asarray(meta["bin_ranges"], dtype=np.float64),
+        ping_number=int(meta["ping_number"]),
+        timestamp=float(meta["timestamp"]),
+        sound_speed=float(meta["sound_speed"]),
+        beam_width=float(meta["beam_width"]),
+        aperture=float(meta["aperture"]),
+        bin_length=float(meta["bin_length"]),
+        position=tuple(pose["position"]),
+        orientation_wxyz=tuple(pose["orientation_wxyz"]),
+    )

@@ -1,0 +1,157 @@
+"""sonarsimd as a user runs it: one frame out, every flag, every bad input."""
+
+import json
+import re
+import struct
+
+import numpy as np
+import pytest
+
+from sonarsim import read_frame
+
+WALL = (
+    '<model name="wall"><static>true</static><pose>20.15 0 0 0 0 0</pose><link name="l">'
+    '<visual name="v"><geometry><box><size>0.2 50 50</size></box></geometry></visual></link></model>'
+)
+
+
+def png_size(path):
+    head = path.read_bytes()[:24]
+    assert head[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    return struct.unpack(">II", head[16:24])
+
+
+def test_demo_writes_npy_metadata_and_fan_image(sonarsimd, run, tmp_path):
+    npy, png = tmp_path / "demo.npy", tmp_path / "demo.png"
+    p = run(sonarsimd, "--once", "--out", npy, "--out", png)
+    assert p.returncode == 0, p.stderr
+    assert re.search(r"^GL_RENDERER: \S", p.stdout, re.M), p.stdout
+    assert re.search(r"total [0-9.]+ ms", p.stdout), p.stdout
+
+    frame = read_frame(npy)
+    assert frame.data.shape == (256, 500) and frame.data.dtype == np.float32
+    assert np.isfinite(frame.data).all() and frame.data.max() > 0
+    width = np.radians(120) / 256
+    assert frame.beam_azimuths == pytest.approx(-np.radians(60) + (np.arange(256) + 0.5) * width, abs=1e-6)
+    assert frame.bin_ranges == pytest.approx(0.5 + (np.arange(500) + 0.5) * 49.5 / 500, abs=1e-5)
+    assert frame.sound_speed == 1500
+    # The demo sonar sits on the vehicle 5 m up, 0.8 m forward, 0.2 m higher.
+    assert frame.position == pytest.approx((0.8, 0, 5.2))
+
+    # 120° fan of 600 px radius: 2·600·sin 60° wide, 600 px tall.
+    assert png_size(png) == (int(np.ceil(1200 * np.sin(np.radians(60)))), 600)
+
+
+def test_the_npy_file_is_standard_numpy_with_documented_header(sonarsimd, run, tmp_path, world):
+    out = tmp_path / "f.npy"
+    assert run(sonarsimd, "--scene", world(WALL), "--once", "--out", out, "--beams", 3, "--bins", 7).returncode == 0
+    raw = out.read_bytes()
+    assert raw[:8] == b"\x93NUMPY\x01\x00"
+    header_len = struct.unpack("<H", raw[8:10])[0]
+    assert (10 + header_len) % 64 == 0
+    assert "'descr': '<f4'" in raw[10 : 10 + header_len].decode() and "(3, 7)" in raw[10 : 10 + header_len].decode()
+    assert len(raw) == 10 + header_len + 3 * 7 * 4
+    meta = json.loads((tmp_path / "f.npy.json").read_text())
+    assert meta["shape"] == [3, 7] and len(meta["beam_azimuths"]) == 3 and len(meta["bin_ranges"]) == 7
+
+
+def test_flags_override_the_config_and_put_the_wall_in_its_bin(sonarsimd, run, tmp_path, world):
+    out = tmp_path / "wall.npy"
+    p = run(sonarsimd, "--scene", world(WALL), "--once", "--out", out, "--pose", "0,0,0,0,0,0",
+            "--fov-deg", 2, "--aperture-deg", 2, "--beams", 1, "--bins", 500, "--min-range", 0, "--max-range", 50)
+    assert p.returncode == 0, p.stderr
+    frame = read_frame(out)
+    # The wall face is 20.05 m ahead: bin 200 covers 20.0–20.1 m.
+    assert frame.data[0, 200] > 0.99 * frame.data.sum()
+
+
+def test_help_lists_every_flag(sonarsimd, run):
+    p = run(sonarsimd, "--help")
+    assert p.returncode == 0
+    for flag in ["--config", "--scene", "--once", "--out", "--gl", "--pose", "--mount", "--fov-deg",
+                 "--aperture-deg", "--beams", "--bins", "--min-range", "--max-range", "--sound-speed",
+                 "--render-size", "--resource-path", "--shader-dir", "--version"]:
+        assert flag in p.stdout, flag
+
+
+def test_frames_are_byte_identical_across_runs(sonarsimd, run, tmp_path):
+    a, b = tmp_path / "a.npy", tmp_path / "b.npy"
+    assert run(sonarsimd, "--once", "--out", a).returncode == 0
+    assert run(sonarsimd, "--once", "--out", b).returncode == 0
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_osmesa_build_renders_the_same_frame_and_exits_cleanly(sonarsimd, sonarsimd_osmesa, run, tmp_path):
+    # Separate executable (EGL and OSMesa cannot share a process). A wrong
+    # link order shows as GL_VERSION (null) and a crash; a wrong shutdown
+    # order as a crash on exit.
+    egl, osmesa = tmp_path / "egl.npy", tmp_path / "osmesa.npy"
+    assert run(sonarsimd, "--once", "--gl", "egl-surfaceless", "--out", egl).returncode == 0
+    p = run(sonarsimd_osmesa, "--once", "--gl", "osmesa", "--out", osmesa)
+    assert p.returncode == 0, p.stderr
+    assert "GL backend: osmesa" in p.stdout
+    assert re.search(r"^GL_VERSION: \d", p.stdout, re.M), p.stdout
+    np.testing.assert_allclose(np.load(osmesa), np.load(egl), rtol=1e-5, atol=1e-9)
+
+
+def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, run, tmp_path):
+    p = run(sonarsimd, "--once", "--gl", "osmesa", "--out", tmp_path / "x.npy")
+    assert p.returncode != 0 and "run sonarsimd-osmesa instead" in p.stderr
+    p = run(sonarsimd_osmesa, "--once", "--gl", "egl-surfaceless", "--out", tmp_path / "x.npy")
+    assert p.returncode != 0 and "run sonarsimd instead" in p.stderr
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--bins", "0"], "bins: must be within [1, 16384], got 0"),
+        (["--min-range", "-1"], "min_range: must be a finite range >= 0 m, got -1"),
+        (["--max-range", "-5"], "max_range: must be greater than min_range"),
+        (["--beams", "5000"], "beams: must be within [1, 2048], got 5000"),
+        (["--fov-deg", "nan"], "fov_deg:"),
+        (["--pose", "0,0,nan,0,0,0"], "vehicle_pose: must be finite"),
+        (["--pose", "1,2"], "--pose: expected X,Y,Z,ROLL,PITCH,YAW"),
+        (["--render-size", "big"], "render_size: expected WIDTHxHEIGHT"),
+        (["--gl", "vulkan"], "unknown backend 'vulkan'"),
+        (["--out", "frame.txt"], "the extension must be .npy or .png"),
+    ],
+)
+def test_invalid_settings_are_refused_with_the_field_named(sonarsimd, run, tmp_path, args, message):
+    p = run(sonarsimd, "--once", *args)
+    assert p.returncode == 2, p.stderr
+    assert message in p.stderr
+
+
+def test_a_missing_scene_file_is_named(sonarsimd, run, tmp_path):
+    p = run(sonarsimd, "--once", "--scene", tmp_path / "nowhere.sdf")
+    assert p.returncode == 3
+    assert f"scene file not found: {tmp_path / 'nowhere.sdf'}" in p.stderr
+
+
+def test_malformed_sdf_is_named(sonarsimd, run, tmp_path):
+    bad = tmp_path / "bad.sdf"
+    bad.write_text('<sdf version="1.9"><world name="w"><model name="m">')
+    p = run(sonarsimd, "--once", "--scene", bad)
+    assert p.returncode == 3 and f"{bad}: invalid SDF" in p.stderr
+
+
+def test_a_missing_mesh_is_named(sonarsimd, run, world):
+    sdf = world('<model name="wreck"><static>true</static><link name="hull"><visual name="v"><geometry>'
+                "<mesh><uri>meshes/hull.dae</uri></mesh></geometry></visual></link></model>")
+    p = run(sonarsimd, "--once", "--scene", sdf)
+    assert p.returncode == 3
+    assert "wreck::hull::v: mesh not found: 'meshes/hull.dae'" in p.stderr
+
+
+def test_a_broken_config_file_is_named(sonarsimd, run, tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("sonar: {bins: -3}\nscene: world.sdf\n")
+    p = run(sonarsimd, "--once", "--config", cfg)
+    assert p.returncode == 2 and "bins: must be within" in p.stderr
+    p = run(sonarsimd, "--once", "--config", tmp_path / "none.yaml")
+    assert p.returncode == 2 and f"config file not found: {tmp_path / 'none.yaml'}" in p.stderr
+
+
+def test_without_once_it_says_what_to_do(sonarsimd, run):
+    p = run(sonarsimd)
+    assert p.returncode == 2 and "--once" in p.stderr
