@@ -13,6 +13,25 @@ using sonar::RangeWindow;
 namespace {
 double sum(const std::vector<float>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
+// The frame of one beam after adding [lo, hi] m intervals of energy 1 each.
+std::vector<float> spread(const RangeWindow& w, std::initializer_list<std::pair<double, double>> intervals) {
+    sonar::BinAccumulator acc(1, w);
+    for (const auto& [lo, hi] : intervals) acc.add(0, lo, hi, 1.0);
+    std::vector<float> out;
+    acc.finish(out);
+    return out;
+}
+
+std::vector<float> binned(const render::GBuffer& g, const std::vector<sonar::PixelTap>& taps, const RangeWindow& w,
+                          int beams, sonar::BinningStats* stats = nullptr) {
+    sonar::BinAccumulator acc(beams, w);
+    const auto s = sonar::accumulate(g, taps, acc);
+    if (stats) *stats = s;
+    std::vector<float> out;
+    acc.finish(out);
+    return out;
+}
+
 render::GBuffer onePixel(float range, float cosInc, float mu, float dRangeDRow) {
     render::GBuffer g;
     g.width = g.height = 1;
@@ -26,17 +45,16 @@ sonar::PixelTap wholePixel(uint32_t beam, float solidAngle) { return {0, beam, s
 }  // namespace
 
 TEST(RangeBinner, APointReturnLandsInTheBinContainingItsRange) {
-    const RangeWindow w{0.0, 50.0, 500};
-    std::vector<float> bins(500, 0.0f);
-    sonar::spreadOverBins(20.05, 20.05, 1.0, w, bins.data());
+    const auto bins = spread({0.0, 50.0, 500}, {{20.05, 20.05}});
     EXPECT_FLOAT_EQ(bins[200], 1.0f);
     EXPECT_DOUBLE_EQ(sum(bins), 1.0);
 }
 
 TEST(RangeBinner, SpreadEnergyIsSplitByOverlapAndConserved) {
-    const RangeWindow w{1.0, 11.0, 10};  // 1 m bins
-    std::vector<float> bins(10, 0.0f);
-    sonar::spreadOverBins(2.5, 5.0, 1.0, w, bins.data());  // 0.5 m in bin 1, 1 m in 2 and 3
+    // 1 m bins; 0.5 m in bin 1, 1 m in bins 2 and 3.
+    const auto bins = spread({1.0, 11.0, 10}, {{2.5, 5.0}});
+    EXPECT_EQ(bins[0], 0.0f);
+    EXPECT_EQ(bins[4], 0.0f);
     EXPECT_FLOAT_EQ(bins[1], 0.2f);
     EXPECT_FLOAT_EQ(bins[2], 0.4f);
     EXPECT_FLOAT_EQ(bins[3], 0.4f);
@@ -44,11 +62,8 @@ TEST(RangeBinner, SpreadEnergyIsSplitByOverlapAndConserved) {
 }
 
 TEST(RangeBinner, EnergyOutsideTheWindowIsDropped) {
-    const RangeWindow w{10.0, 20.0, 10};
-    std::vector<float> bins(10, 0.0f);
-    sonar::spreadOverBins(9.0, 11.0, 1.0, w, bins.data());   // half below min_range
-    sonar::spreadOverBins(19.5, 20.5, 1.0, w, bins.data());  // half above max_range
-    sonar::spreadOverBins(25.0, 26.0, 1.0, w, bins.data());
+    // Half below min_range, half above max_range, and wholly beyond.
+    const auto bins = spread({10.0, 20.0, 10}, {{9.0, 11.0}, {19.5, 20.5}, {25.0, 26.0}});
     EXPECT_FLOAT_EQ(bins[0], 0.5f);
     EXPECT_FLOAT_EQ(bins[9], 0.5f);
     EXPECT_NEAR(sum(bins), 1.0, 1e-6);
@@ -56,9 +71,7 @@ TEST(RangeBinner, EnergyOutsideTheWindowIsDropped) {
 
 TEST(RangeBinner, OneBinAndManyBinsHaveNoHoles) {
     for (int n : {1, 8192, 16384}) {
-        const RangeWindow w{0.5, 50.0, n};
-        std::vector<float> bins(static_cast<size_t>(n), 0.0f);
-        sonar::spreadOverBins(0.5, 50.0, 1.0, w, bins.data());
+        const auto bins = spread({0.5, 50.0, n}, {{0.5, 50.0}});
         for (int k = 0; k < n; ++k) ASSERT_NEAR(bins[static_cast<size_t>(k)], 1.0 / n, 1e-6 / n) << n << " " << k;
     }
 }
@@ -66,8 +79,8 @@ TEST(RangeBinner, OneBinAndManyBinsHaveNoHoles) {
 TEST(RangeBinner, PixelEnergyIsReflectivityTimesCosineTimesSolidAngle) {
     const auto g = onePixel(20.05f, 0.5f, 0.8f, 0.0f);
     const std::vector<sonar::PixelTap> taps{wholePixel(1, 0.01f)};
-    std::vector<float> data(2 * 500, 0.0f);
-    const auto stats = sonar::accumulate(g, taps, {0.0, 50.0, 500}, data);
+    sonar::BinningStats stats;
+    const auto data = binned(g, taps, {0.0, 50.0, 500}, 2, &stats);
     EXPECT_EQ(stats.hits, 1u);
     EXPECT_NEAR(data[500 + 200], 0.8 * 0.5 * 0.01, 1e-9);
     EXPECT_NEAR(sum(data), 0.8 * 0.5 * 0.01, 1e-9);
@@ -76,18 +89,18 @@ TEST(RangeBinner, PixelEnergyIsReflectivityTimesCosineTimesSolidAngle) {
 TEST(RangeBinner, NonFiniteGBufferValuesAreRejectedNotBinned) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
-    std::vector<float> data(500, 0.0f);
     for (const auto& g : {onePixel(nan, 1, 1, 0), onePixel(10, nan, 1, 0), onePixel(10, 1, nan, 0),
                           onePixel(10, 1, 1, nan), onePixel(10, 1, 1, inf)}) {
-        const auto stats = sonar::accumulate(g, {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, data);
+        sonar::BinningStats stats;
+        const auto data = binned(g, {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, 1, &stats);
         EXPECT_EQ(stats.rejected, 1u);
+        EXPECT_EQ(sum(data), 0.0);
     }
-    EXPECT_EQ(sum(data), 0.0);
 }
 
 TEST(RangeBinner, AHugeRangeGradientAtGrazingIncidenceIsBounded) {
-    std::vector<float> data(500, 0.0f);
-    const auto stats = sonar::accumulate(onePixel(10, 1, 1, 1e30f), {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, data);
+    sonar::BinningStats stats;
+    const auto data = binned(onePixel(10, 1, 1, 1e30f), {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, 1, &stats);
     EXPECT_EQ(stats.rejected, 0u);
     EXPECT_NEAR(sum(data), 0.01, 1e-6);
     // Spread over at most half the range, 7.5–12.5 m: bins 75–124.
@@ -101,9 +114,8 @@ TEST(RangeBinner, AHugeRangeGradientAtGrazingIncidenceIsBounded) {
 TEST(RangeBinner, APartialTapTakesTheRangeOfItsOwnPart) {
     // Range grows 1 m per row; the tap is the upper half of the pixel, so it
     // covers 10.0–10.5 m (the pixel as a whole covers 9.5–10.5 m).
-    std::vector<float> data(100, 0.0f);
     const sonar::PixelTap upperHalf{0, 0, 0.01f, 0, 1, 0.25f, 0.5f};
-    sonar::accumulate(onePixel(10, 1, 1, 1), {upperHalf}, {0.0, 20.0, 100}, data);  // 0.2 m bins
+    const auto data = binned(onePixel(10, 1, 1, 1), {upperHalf}, {0.0, 20.0, 100}, 1);  // 0.2 m bins
     EXPECT_EQ(data[49], 0.0f);
     for (int k = 50; k <= 51; ++k) EXPECT_NEAR(data[k], 0.01 * 0.4, 1e-7) << k;
     EXPECT_NEAR(data[52], 0.01 * 0.2, 1e-7);
@@ -113,8 +125,19 @@ TEST(RangeBinner, APartialTapTakesTheRangeOfItsOwnPart) {
 TEST(RangeBinner, MissesAddNothing) {
     render::GBuffer g = onePixel(10, 1, 1, 0);
     g.rgba[3] = 0.0f;
-    std::vector<float> data(500, 0.0f);
-    const auto stats = sonar::accumulate(g, {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, data);
+    sonar::BinningStats stats;
+    const auto data = binned(g, {wholePixel(0, 0.01f)}, {0.0, 50.0, 500}, 1, &stats);
     EXPECT_EQ(stats.hits, 0u);
     EXPECT_EQ(sum(data), 0.0);
+}
+
+TEST(RangeBinner, SumsAreExactWhateverTheOrder) {
+    // Fixed-point sums do not depend on the order of the additions.
+    const RangeWindow w{0.0, 10.0, 100};
+    const std::pair<double, double> a{1.234, 5.678}, b{2.0, 2.05}, c{0.01, 9.75};
+    EXPECT_EQ(spread(w, {a, b, c}), spread(w, {c, a, b}));
+    // An empty bin after a spread is exactly zero, not a rounding residue.
+    const auto bins = spread(w, {a, b, c});
+    EXPECT_EQ(bins[98], 0.0f);
+    EXPECT_GT(bins[97], 0.0f);
 }

@@ -6,8 +6,15 @@
 
 namespace sonarsim::sonar {
 
-ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config) : config_(config) {
-    validate(config_);
+namespace {
+const FlsConfig& validated(const FlsConfig& c) {
+    validate(c);
+    return c;
+}
+}  // namespace
+
+ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config)
+    : config_(validated(config)), bins_(config.beams, {config.minRange, config.maxRange, config.bins}) {
     views_ = planViews(config_);
     for (const auto& v : views_) luts_.push_back(buildBeamLut(v, config_));
     for (int b = 0; b < config_.beams; ++b)
@@ -19,7 +26,7 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config) : config_(conf
 
 SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers,
                                           const Pose& sonarPose, std::uint64_t pingNumber,
-                                          double timestamp, BinningStats* stats) const {
+                                          double timestamp, BinningStats* stats) {
     if (gbuffers.size() != views_.size())
         throw std::logic_error("makeFrame: one G-buffer per view expected");
     SonarFrame f;
@@ -32,17 +39,18 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     f.binLength = config_.binLength();
     f.beamAzimuths = beamAzimuths_;
     f.binRanges = binRanges_;
-    f.data.assign(static_cast<size_t>(config_.beams) * config_.bins, 0.0f);
-    const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
+    for (size_t i = 0; i < views_.size(); ++i)
+        if (gbuffers[i].width != views_[i].width || gbuffers[i].height != views_[i].height)
+            throw std::logic_error("makeFrame: G-buffer size does not match its view");
+
+    bins_.clear();
     BinningStats total;
     for (size_t i = 0; i < views_.size(); ++i) {
-        const auto& g = gbuffers[i];
-        if (g.width != views_[i].width || g.height != views_[i].height)
-            throw std::logic_error("makeFrame: G-buffer size does not match its view");
-        const BinningStats s = accumulate(g, luts_[i], window, f.data);
+        const BinningStats s = accumulate(gbuffers[i], luts_[i], bins_);
         total.hits += s.hits;
         total.rejected += s.rejected;
     }
+    bins_.finish(f.data);
     if (stats) *stats = total;
     return f;
 }

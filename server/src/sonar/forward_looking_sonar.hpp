@@ -21,8 +21,7 @@ public:
 
     // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`.
     SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
-                         std::uint64_t pingNumber, double timestamp,
-                         BinningStats* stats = nullptr) const;
+                         std::uint64_t pingNumber, double timestamp, BinningStats* stats = nullptr);
 
 private:
     FlsConfig config_;
@@ -30,6 +29,7 @@ private:
     std::vector<std::vector<PixelTap>> luts_;
     std::vector<float> beamAzimuths_;
     std::vector<float> binRanges_;
+    BinAccumulator bins_;  // kept between frames: no allocation per ping
 };
 
 }  // namespace sonarsim::sonar
