@@ -39,6 +39,7 @@ add_library(sonarsim_core STATIC
   src/scene/resource_resolver.cpp
   src/scene/shapes.cpp
   src/scene/mesh_loader.cpp
+  src/scene/mesh_tiling.cpp
   src/scene/scene_stats.cpp
   src/scene/sdf_world.cpp
   src/sonar/fls_config.cpp

@@ -3,6 +3,7 @@
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
 
+#include "scene/mesh_tiling.hpp"
 #include "scene/scene_error.hpp"
 
 namespace sonarsim::scene {
@@ -15,6 +16,7 @@ osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file) {
     osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(file.string(), options.get());
     if (!node)
         throw SceneError("mesh '" + file.string() + "' could not be read by osgDB (unsupported or corrupt file)");
+    tileLargeGeometries(*node);
     return node;
 }
 

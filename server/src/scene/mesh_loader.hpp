@@ -7,7 +7,8 @@
 
 namespace sonarsim::scene {
 
-// Throws SceneError naming the file when osgDB cannot read it.
+// Large meshes come back tiled (mesh_tiling.hpp). Throws SceneError naming
+// the file when osgDB cannot read it.
 osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file);
 
 }  // namespace sonarsim::scene
