@@ -182,6 +182,37 @@ TEST(FlsRender, ImageRowsAndColumnsKeepTheirTrueDirections) {
     EXPECT_GT(hits, 10u);
 }
 
+TEST(FlsRender, ManyBinsAndManyBeamsLeaveNoHoles) {
+    // 1024 beams × 8192 bins (6 mm bins): along every beam, each bin between
+    // the first and the last seabed return holds energy.
+    sonar::FlsConfig c = demoFls();
+    c.beams = 1024;
+    c.bins = 8192;
+    const auto r = renderWorld(world(kSeabed), c, sonarAt(5, 20));
+    for (size_t b = 0; b < r.frame.beams(); b += 7) {
+        const int first = firstNonZeroBin(r.frame, b), last = lastNonZeroBin(r.frame, b);
+        ASSERT_GT(last, first + 1000) << "beam " << b;
+        for (int k = first; k <= last; ++k) ASSERT_GT(r.frame.data[b * r.frame.bins() + k], 0.0f) << "beam " << b << " bin " << k;
+    }
+}
+
+TEST(FlsRender, EnergyIsTheSameWhateverTheBinCount) {
+    // The bed lies between 10.0 and 28.8 m, inside 0.5–50 m: one bin holds
+    // what 500 or 8192 bins share, to the same render.
+    sonar::FlsConfig c = demoFls();
+    c.beams = 1;
+    c.fovHorizontal = deg2rad(1);
+    c.renderSize = sonar::RenderSize{16, 64};
+    std::vector<double> totals;
+    for (int bins : {1, 500, 8192}) {
+        c.bins = bins;
+        totals.push_back(beamEnergy(renderWorld(world(kSeabed), c, sonarAt(5, 20)).frame, 0));
+    }
+    EXPECT_GT(totals[0], 0.0);
+    EXPECT_NEAR(totals[1] / totals[0], 1.0, 1e-6);
+    EXPECT_NEAR(totals[2] / totals[0], 1.0, 1e-5);
+}
+
 TEST(FlsRender, AnEmptySceneGivesAnAllZeroFrameWithoutNaN) {
     const auto r = renderWorld(world(""), demoFls(), sonarAt(5, 20));
     ASSERT_EQ(r.frame.data.size(), 256u * 500u);

@@ -94,6 +94,17 @@ def test_osmesa_build_renders_the_same_frame_and_exits_cleanly(sonarsimd, sonars
     np.testing.assert_allclose(np.load(osmesa), np.load(egl), rtol=1e-5, atol=1e-9)
 
 
+def test_the_egl_device_platform_renders_the_same_frame(sonarsimd, run, tmp_path):
+    # On a machine without a GPU this is Mesa's software device.
+    surfaceless, device = tmp_path / "s.npy", tmp_path / "d.npy"
+    assert run(sonarsimd, "--once", "--gl", "egl-surfaceless", "--out", surfaceless).returncode == 0
+    p = run(sonarsimd, "--once", "--gl", "egl-device", "--out", device)
+    assert p.returncode == 0, p.stderr
+    assert "GL backend: egl-device" in p.stdout
+    if "llvmpipe" in p.stdout:  # the same software rasteriser gives the same bytes
+        assert np.load(device).tobytes() == np.load(surfaceless).tobytes()
+
+
 def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, run, tmp_path):
     p = run(sonarsimd, "--once", "--gl", "osmesa", "--out", tmp_path / "x.npy")
     assert p.returncode != 0 and "run sonarsimd-osmesa instead" in p.stderr

@@ -27,10 +27,4 @@ inline bool isFinite(const Pose& p) {
            std::isfinite(p.Rot().Z());
 }
 
-// Unit direction in the sonar frame (FLU) for a bearing and true elevation.
-inline Vec3 sonarDirection(double azimuth, double elevation) {
-    return {std::cos(elevation) * std::cos(azimuth), -std::cos(elevation) * std::sin(azimuth),
-            std::sin(elevation)};
-}
-
 }  // namespace sonarsim

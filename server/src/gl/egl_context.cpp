@@ -59,9 +59,6 @@ public:
     bool makeCurrent() override {
         return eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_TRUE;
     }
-    bool release() override {
-        return eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) == EGL_TRUE;
-    }
 
 private:
     EGLDisplay display_;

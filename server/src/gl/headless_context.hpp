@@ -34,7 +34,6 @@ class HeadlessContext {
 public:
     virtual ~HeadlessContext() = default;
     virtual bool makeCurrent() = 0;
-    virtual bool release() = 0;
     const ContextInfo& info() const { return info_; }
 
 protected:

@@ -26,7 +26,6 @@ public:
     bool makeCurrent() override {
         return OSMesaMakeCurrent(context_, dummy_.data(), GL_UNSIGNED_BYTE, 1, 1) == GL_TRUE;
     }
-    bool release() override { return true; }
 
 private:
     OSMesaContext context_ = nullptr;
