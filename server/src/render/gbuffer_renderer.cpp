@@ -8,6 +8,7 @@
 #include <chrono>
 #include <string>
 
+#include "geometry/osg_pose.hpp"
 #include "render/headless_graphics_context.hpp"
 #include "render/shader_program.hpp"
 
@@ -55,12 +56,6 @@ void readTexture(osg::State& state, osg::Texture2D& texture, GLint internalForma
     glBindTexture(GL_TEXTURE_2D, 0);
 }
 
-osg::Matrixd poseMatrix(const Pose& p) {
-    const auto& q = p.Rot();
-    return osg::Matrixd::rotate(osg::Quat(q.X(), q.Y(), q.Z(), q.W())) *
-           osg::Matrixd::translate(p.Pos().X(), p.Pos().Y(), p.Pos().Z());
-}
-
 }  // namespace
 
 osg::Matrixd GBufferRenderer::cameraToWorld(const Pose& sonarPose, double viewYaw) {
@@ -71,7 +66,7 @@ osg::Matrixd GBufferRenderer::cameraToWorld(const Pose& sonarPose, double viewYa
                                   -1, 0, 0, 0,  //
                                   0, 0, 0, 1);
     // A positive bearing turns the view to starboard: a negative yaw in FLU.
-    return eyeToSonar * osg::Matrixd::rotate(-viewYaw, osg::Vec3d(0, 0, 1)) * poseMatrix(sonarPose);
+    return eyeToSonar * osg::Matrixd::rotate(-viewYaw, osg::Vec3d(0, 0, 1)) * toOsgMatrix(sonarPose);
 }
 
 GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene,

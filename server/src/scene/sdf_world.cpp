@@ -17,6 +17,7 @@
 
 #include <sstream>
 
+#include "geometry/osg_pose.hpp"
 #include "scene/mesh_loader.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_stats.hpp"
@@ -27,12 +28,6 @@ namespace sonarsim::scene {
 namespace fs = std::filesystem;
 
 namespace {
-
-osg::Matrixd toMatrix(const Pose& p) {
-    const auto& q = p.Rot();
-    return osg::Matrixd::rotate(osg::Quat(q.X(), q.Y(), q.Z(), q.W())) *
-           osg::Matrixd::translate(p.Pos().X(), p.Pos().Y(), p.Pos().Z());
-}
 
 std::string errorsText(const sdf::Errors& errors) {
     std::ostringstream os;
@@ -80,7 +75,7 @@ private:
     void addVisual(const sdf::Visual& visual, const Pose& pose, const std::string& name) {
         osg::ref_ptr<osg::Node> shape = makeShape(*visual.Geom(), name);
         if (!shape) return;
-        osg::ref_ptr<osg::MatrixTransform> xf = new osg::MatrixTransform(toMatrix(pose));
+        osg::ref_ptr<osg::MatrixTransform> xf = new osg::MatrixTransform(toOsgMatrix(pose));
         xf->setName(name);
         xf->addChild(shape);
         xf->getOrCreateStateSet()->addUniform(
