@@ -37,13 +37,8 @@ inline void BinAccumulator::addBinUnits(int beam, float x0, float x1, float ener
     const int first = std::max(0, static_cast<int>(x0));
     const int last = std::min(bins - 1, static_cast<int>(x1));
     const float density = energy / width;
-    if (first == last) {
-        const std::int64_t e = units(density * (std::min(x1, first + 1.0f) - std::max(x0, float(first))));
-        d[first] += e;
-        d[first + 1] -= e;
-        return;
-    }
-    // First and last bins partly covered, every bin between fully.
+    // The first and last bins are partly covered, every bin between fully.
+    // When first == last the four terms still add up to density · width.
     const std::int64_t eFirst = units(density * (first + 1.0f - std::max(x0, float(first))));
     const std::int64_t eLast = units(density * (std::min(x1, last + 1.0f) - last));
     const std::int64_t eFull = units(density);
