@@ -2,7 +2,9 @@
 // (JSON and a markdown table) naming the machine and the GL renderer.
 //
 // Two scenes: the demo world, and the demo sonar over a 57,800-triangle
-// rough seabed mesh, the size of the scene Stonefish was timed on.
+// rough seabed mesh, the size of the scene Stonefish was timed on. Then error
+// against run time: the demo sonar over a flat seabed, whose returns are
+// known in closed form, rendered at 1/4 to 2× the automatic resolution.
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +23,7 @@
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
+#include "sonar/forward_looking_sonar.hpp"
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
@@ -108,6 +111,122 @@ Result timeScene(const std::string& name, const fs::path& scenePath, const daemo
     return r;
 }
 
+// Closed-form scenes: a flat seabed at z = 0, and lone walls 20 m ahead of
+// (0, 0, 5) whose starboard edges stand at bearings from 15° to 15° + 7/8
+// of a beam: the azimuthal detail that the seabed cannot show.
+fs::path writeWorld(const fs::path& dir, const std::string& name, const std::string& models) {
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << "<?xml version=\"1.0\"?><sdf version=\"1.9\"><world name=\"w\">" << models
+                              << "</world></sdf>\n";
+    return dir / name;
+}
+
+std::string staticModel(const std::string& name, const std::string& pose, const std::string& geometry) {
+    return "<model name=\"" + name + "\"><static>true</static><pose>" + pose + "</pose><link name=\"l\">" +
+           "<visual name=\"v\"><geometry>" + geometry + "</geometry></visual></link></model>";
+}
+
+struct Accuracy {
+    double scale;           // of the automatic pixel density, per axis
+    std::string views;
+    double firstReturnErrorM;  // mean |first return − geometry| over all beams
+    double energyError;        // mean |E − E_exact| / E_exact over beams wholly inside max range
+    double wallEdgeErrorBeams;  // Σ |E − E_exact| over the beams at a wall's edge, in beams' worth
+    double medianMs;
+};
+
+// A sonar `h` above a flat bed, pitched down by τ: a ray at bearing φ and
+// true elevation θ meets the bed at h / (cos θ cos φ sin τ − sin θ cos τ),
+// and a beam [φ0, φ1] with aperture ±θh that lies wholly within range
+// returns μ sin τ (θh + sin 2θh / 2)(sin φ1 − sin φ0) (unit reflectivity).
+std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessContext& context, int frames) {
+    const fs::path dir = fs::temp_directory_path() / "sonarsim-bench-closed-form";
+    const scene::Scene bed = scene::loadSdfWorld(
+        writeWorld(dir, "bed.sdf", staticModel("bed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>")),
+        scene::ResourceResolver());
+    std::vector<std::pair<double, scene::Scene>> walls;
+    for (int k = 0; k < 8; ++k) {
+        const double edge = deg2rad(15) + k * rc.sonar.beamWidth() / 8;
+        const double yEdge = -20 * std::tan(edge), width = 300 - yEdge;
+        char pose[64], size[64];
+        std::snprintf(pose, sizeof pose, "20.5 %.9f 5 0 0 0", yEdge + width / 2);
+        std::snprintf(size, sizeof size, "<box><size>1 %.9f 40</size></box>", width);
+        walls.emplace_back(edge, scene::loadSdfWorld(writeWorld(dir, "wall" + std::to_string(k) + ".sdf",
+                                                                staticModel("wall", pose, size)),
+                                                     scene::ResourceResolver()));
+    }
+    fs::remove_all(dir);
+    const double h = 5.0, tau = deg2rad(20.0);
+    const Pose pose(0, 0, h, 0, tau, 0);
+    const Pose level(0, 0, h, 0, 0, 0);  // looks at the wall, which fills its aperture
+    const auto base = sonar::ForwardLookingSonar(rc.sonar).views().front();
+    std::vector<Accuracy> out;
+    for (double scale : {0.25, 0.5, 1.0, 2.0}) {
+        sonar::FlsConfig c = rc.sonar;
+        c.renderSize = sonar::RenderSize{std::max(1, int(std::lround(base.width * scale))),
+                                         std::max(1, int(std::lround(base.height * scale)))};
+        daemon::FlsPipeline pipeline(context, bed, rc.shaderDir, c);
+        // The wall face is 20 m ahead and fills the aperture: a beam [φ0, φ1]
+        // on it returns (sin φ1 − sin φ0)(θh + sin 2θh / 2), as cos ψ = cos θ cos φ.
+        const double half = c.apertureVertical / 2;
+        auto wallEnergy = [&](double phi0, double phi1) {
+            return phi1 <= phi0 ? 0.0 : (std::sin(phi1) - std::sin(phi0)) * (half + std::sin(2 * half) / 2);
+        };
+        double edgeError = 0;
+        for (const auto& [edge, wallWorld] : walls) {
+            daemon::FlsPipeline wallPipeline(context, wallWorld, rc.shaderDir, c);
+            const sonar::SonarFrame wall = wallPipeline.ping(level, 0.0);
+            for (size_t b = 0; b < wall.beams(); ++b) {
+                const double lo = -c.fovHorizontal / 2 + b * c.beamWidth(), hi = lo + c.beamWidth();
+                if (hi < edge - 2 * c.beamWidth() || lo > edge + 2 * c.beamWidth()) continue;
+                double e = 0;
+                for (size_t k = 0; k < wall.bins(); ++k) e += wall.data[b * wall.bins() + k];
+                edgeError += std::abs(e - wallEnergy(lo, std::min(hi, edge)));
+            }
+        }
+        edgeError /= walls.size() * wallEnergy(deg2rad(15) - c.beamWidth(), deg2rad(15));
+        std::vector<double> ms;
+        sonar::SonarFrame f;
+        for (int i = -3; i < frames; ++i) {
+            daemon::StageTimings t;
+            f = pipeline.ping(pose, 0.0, &t);
+            if (i >= 0) ms.push_back(t.totalMs);
+        }
+        auto down = [&](double phi, double theta) {
+            return std::cos(theta) * std::cos(phi) * std::sin(tau) - std::sin(theta) * std::cos(tau);
+        };
+        double rangeError = 0, energyError = 0;
+        int rangeBeams = 0, energyBeams = 0;
+        for (size_t b = 0; b < f.beams(); ++b) {
+            const double lo = -c.fovHorizontal / 2 + b * c.beamWidth(), hi = lo + c.beamWidth();
+            const double nearPhi = (lo <= 0 && hi >= 0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+            const double farPhi = std::max(std::abs(lo), std::abs(hi));
+            const double first = h / down(nearPhi, -half);
+            int k = 0;
+            while (k < int(f.bins()) && f.data[b * f.bins() + k] == 0.0f) ++k;
+            if (first < c.maxRange && k < int(f.bins())) {
+                // The start of the first bin with energy, against the geometry.
+                rangeError += std::abs(c.minRange + k * c.binLength() + c.binLength() / 2 - first);
+                ++rangeBeams;
+            }
+            const double d = down(farPhi, half);
+            if (d > 0 && h / d < c.maxRange) {
+                double e = 0;
+                for (size_t kk = 0; kk < f.bins(); ++kk) e += f.data[b * f.bins() + kk];
+                const double exact = std::sin(tau) * (half + std::sin(2 * half) / 2) * (std::sin(hi) - std::sin(lo));
+                energyError += std::abs(e - exact) / exact;
+                ++energyBeams;
+            }
+        }
+        std::string views;
+        for (const auto& v : pipeline.sonar().views())
+            views += (views.empty() ? "" : " + ") + std::to_string(v.width) + "x" + std::to_string(v.height);
+        out.push_back({scale, views, rangeError / std::max(1, rangeBeams), energyError / std::max(1, energyBeams),
+                       edgeError, summarise(ms).median});
+    }
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,6 +251,7 @@ int main(int argc, char** argv) {
             timeScene("demo", rc.scene, rc, *context, frames, warmup),
             timeScene("rough seabed, 57.8k triangles", writeRoughSeabedWorld(roughDir), rc, *context, frames, warmup)};
         fs::remove_all(roughDir);
+        const std::vector<Accuracy> sweep = accuracySweep(rc, *context, std::max(20, frames / 4));
 
         const auto& info = context->info();
         const auto& s = rc.sonar;
@@ -166,6 +286,26 @@ int main(int argc, char** argv) {
                 md << row;
             }
             j["scenes"].push_back({{"name", r.name}, {"triangles", r.triangles}, {"views", r.views}, {"stages", stages}});
+        }
+        md << "\n## Error against run time (flat seabed 5 m below, sonar 20° down)\n\n"
+           << "First-return error: mean |centre of the first bin with energy − exact first return| over all "
+              "beams (one bin is "
+           << s.binLength() << " m). Energy error: mean relative error of each beam's total against the "
+              "closed form, over beams wholly inside max range. Wall-edge error: a level sonar looks at walls whose "
+              "edges stand at 8 bearings across one beam from 15°; the sum of |E − E_exact| over the beams "
+              "at the edge, in beams' worth of wall returns, averaged over the 8 (azimuthal detail, which the seabed cannot show). Timings are for the "
+              "seabed frame.\n\n"
+           << "| pixel density | views | first-return error m | energy error | wall-edge error, beams | "
+              "median end-to-end ms |\n|---|---|---|---|---|---|\n";
+        for (const auto& a : sweep) {
+            char row[192];
+            std::snprintf(row, sizeof row, "| %.2f× | %s | %.4f | %.2e | %.3f | %.3f |\n", a.scale, a.views.c_str(),
+                          a.firstReturnErrorM, a.energyError, a.wallEdgeErrorBeams, a.medianMs);
+            md << row;
+            j["error_vs_time"].push_back({{"pixel_density", a.scale}, {"views", a.views},
+                                          {"first_return_error_m", a.firstReturnErrorM},
+                                          {"energy_relative_error", a.energyError},
+                                          {"wall_edge_error_beams", a.wallEdgeErrorBeams}, {"median_ms", a.medianMs}});
         }
         fs::create_directories(outDir);
         std::ofstream(fs::path(outDir) / "fls.json") << j.dump(2) << "\n";
