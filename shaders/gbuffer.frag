@@ -19,12 +19,9 @@ out vec2 rangeGradient;
 void main()
 {
     float range = length(vEye);
-    // The facet's own plane, exact within a triangle.
-    vec3 facet = normalize(cross(dFdx(vEye), dFdy(vEye)));
-    // Meshes without normals are shaded with the facet normal.
-    vec3 n = dot(vNormal, vNormal) > 1e-12 ? normalize(vNormal) : facet;
+    // Every geometry carries per-vertex normals (the scene loader sees to it).
     // Surfaces are two-sided: a ray can see either face of a thin plate.
-    float cosIncidence = abs(dot(n, vEye / range));
+    float cosIncidence = abs(dot(normalize(vNormal), vEye / range));
     gbuffer = vec4(range, cosIncidence, reflectivity, 1.0);
 
     // On the facet's plane the range along the ray d = (u, w, -1) is
@@ -32,6 +29,7 @@ void main()
     // the pixel centre is exact and centred, unlike dFdx(range), which is a
     // one-sided difference over a 2×2 quad and is biased where range curves
     // fast (grazing incidence).
+    vec3 facet = normalize(cross(dFdx(vEye), dFdy(vEye)));  // exact within a triangle
     vec3 d = vEye / -vEye.z;
     float len = length(d);
     rangeGradient = -vEye.z * (d.xy / len - len * facet.xy / dot(facet, d)) * pixelStep;

@@ -58,8 +58,9 @@ void expectBedEdges(const sonar::SonarFrame& f, const sonar::FlsConfig& c, doubl
             continue;
         }
         EXPECT_NEAR(firstNonZeroBin(f, b), binOf(c, first), 1) << "beam " << b << " first return at " << first << " m";
-        if (last < c.maxRange)
+        if (last < c.maxRange) {
             EXPECT_NEAR(lastNonZeroBin(f, b), binOf(c, last), 1) << "beam " << b << " last return at " << last << " m";
+        }
     }
 }
 
@@ -128,8 +129,11 @@ TEST(FlsRender, BeamEdgesMatchTheConfiguredAzimuths) {
     for (int b = 0; b < c.beams; ++b) {
         const double lo = -c.fovHorizontal / 2 + b * c.beamWidth(), hi = lo + c.beamWidth();
         const double e = beamEnergy(r.frame, static_cast<size_t>(b));
-        if (b <= 158) EXPECT_NEAR(e / expected(lo, hi), 1.0, 0.01) << "beam " << b;
-        if (b >= 161) EXPECT_EQ(e, 0.0) << "beam " << b;
+        if (b <= 158) {
+            EXPECT_NEAR(e / expected(lo, hi), 1.0, 0.01) << "beam " << b;
+        } else if (b >= 161) {
+            EXPECT_EQ(e, 0.0) << "beam " << b;
+        }
     }
     // The two beams at the edge share what the one straddling column gives.
     const double e159 = beamEnergy(r.frame, 159), e160 = beamEnergy(r.frame, 160);

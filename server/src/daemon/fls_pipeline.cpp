@@ -10,15 +10,17 @@ namespace sonarsim::daemon {
 
 render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& c, const std::vector<render::ViewSpec>& views) {
     // A point at range r lies at depth r / |corner ray| or more; the near
-    // plane sits at half that for min_range, but no closer than 1 cm, so that
-    // 24-bit depth keeps its precision. Depth never exceeds range, but the
-    // far plane sits at 1.5 max_range: at grazing incidence a pixel whose
-    // centre lies beyond max_range still spreads energy into the last bins
-    // (the binner caps a pixel's spread at half its range, so 4/3 suffices).
+    // plane sits at half that for min_range, but no closer than 5 cm: 24-bit
+    // depth then resolves 3 mm at 50 m and 1.2 cm at 100 m (z² / (near · 2²⁴)).
+    // Surfaces nearer than the near plane are not drawn, so they neither
+    // echo nor shadow. Depth never exceeds range, but the far plane sits at
+    // 2 max_range: at grazing incidence a pixel whose centre lies beyond
+    // max_range still spreads energy into the last bins (the binner keeps a
+    // pixel's returns within [r/2, 3r/2] of its range r).
     double corner = 1.0;
     for (const auto& v : views)
         corner = std::max(corner, std::sqrt(1.0 + v.tanHalfWidth * v.tanHalfWidth + v.tanHalfHeight * v.tanHalfHeight));
-    return {std::max(0.01, 0.5 * c.minRange / corner), 1.5 * c.maxRange};
+    return {std::max(0.05, 0.5 * c.minRange / corner), 2.0 * c.maxRange};
 }
 
 FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
@@ -32,9 +34,9 @@ sonar::SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, Sta
     using Clock = std::chrono::steady_clock;
     render::RenderTimings rt;
     const auto t0 = Clock::now();
-    last_ = &renderer_.render(sonarPose, &rt);
+    const auto& gbuffers = renderer_.render(sonarPose, &rt);
     const auto t1 = Clock::now();
-    sonar::SonarFrame frame = sonar_.makeFrame(*last_, sonarPose, pingNumber_++, timestamp, stats);
+    sonar::SonarFrame frame = sonar_.makeFrame(gbuffers, sonarPose, pingNumber_++, timestamp, stats);
     const auto t2 = Clock::now();
     if (timings) {
         timings->renderMs = rt.renderMs;

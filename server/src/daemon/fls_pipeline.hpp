@@ -28,12 +28,11 @@ public:
 
     const sonar::ForwardLookingSonar& sonar() const { return sonar_; }
     // The last G-buffers, one per view, for inspection and tests.
-    const std::vector<render::GBuffer>& gbuffers() const { return *last_; }
+    const std::vector<render::GBuffer>& gbuffers() const { return renderer_.gbuffers(); }
 
 private:
     sonar::ForwardLookingSonar sonar_;
     render::GBufferRenderer renderer_;
-    const std::vector<render::GBuffer>* last_ = nullptr;
     std::uint64_t pingNumber_ = 0;
 };
 

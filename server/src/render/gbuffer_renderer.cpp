@@ -135,7 +135,16 @@ GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg:
 
 GBufferRenderer::~GBufferRenderer() {
     // GL objects must go while the native context still exists (OSMesa
-    // crashes otherwise): drop the scene, close the GC, then the viewer.
+    // crashes otherwise), and the context must be left as a fresh osg::State
+    // expects it, since another renderer may follow on it: no client arrays
+    // enabled, no buffers bound. Then drop the scene, close the GC (which
+    // deletes this context ID's GL objects) and the viewer.
+    osg::State& state = *gc_->getState();
+    if (osg::Node* scene = viewer_->getSceneData()) scene->releaseGLObjects(&state);
+    for (auto& cam : cameras_) cam->releaseGLObjects(&state);
+    state.disableAllVertexArrays();
+    state.unbindVertexBufferObject();
+    state.unbindElementBufferObject();
     viewer_->setSceneData(nullptr);
     gc_->close(true);
     viewer_ = nullptr;

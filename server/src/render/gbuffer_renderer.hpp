@@ -44,7 +44,8 @@ public:
     // Renders every view at `sonarPose` (sonar frame FLU in world ENU).
     const std::vector<GBuffer>& render(const Pose& sonarPose, RenderTimings* timings = nullptr);
 
-    const std::vector<ViewSpec>& views() const { return views_; }
+    // The G-buffers of the last render, one per view (zeros before the first).
+    const std::vector<GBuffer>& gbuffers() const { return gbuffers_; }
 
     // Camera-to-world matrix (OSG row-vector convention) of a view at a pose.
     static osg::Matrixd cameraToWorld(const Pose& sonarPose, double viewYaw);

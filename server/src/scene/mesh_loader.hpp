@@ -7,8 +7,9 @@
 
 namespace sonarsim::scene {
 
-// Large meshes come back tiled (mesh_tiling.hpp). Throws SceneError naming
-// the file when osgDB cannot read it.
+// Every geometry comes back with normals, and large meshes tiled
+// (mesh_tiling.hpp). Throws SceneError naming the file when osgDB cannot
+// read it.
 osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file);
 
 }  // namespace sonarsim::scene

@@ -60,7 +60,7 @@ osg::ref_ptr<osg::Node> makePlane(const Vec3& normal, double sizeX, double sizeY
     // "current normal", which OSG caches per osg::State and so can inherit a
     // stale value from an earlier renderer on the same context.
     osg::ref_ptr<osg::Vec3Array> normals = new osg::Vec3Array(osg::Array::BIND_PER_VERTEX, 4);
-    for (auto& normal : *normals) normal = vec(n);
+    std::fill(normals->begin(), normals->end(), vec(n));
     osg::ref_ptr<osg::Geometry> geom = new osg::Geometry;
     geom->setVertexArray(verts);
     geom->setNormalArray(normals);

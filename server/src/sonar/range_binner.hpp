@@ -7,6 +7,7 @@
 // more; and no bin is left empty just because no pixel centre fell into it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -22,10 +23,11 @@ struct RangeWindow {
 };
 
 // Beam × bin energy as fixed-point differences along range. A return that
-// spans n bins costs four integer additions, not n; integer sums are exact
-// and independent of their order, so frames stay byte-identical however
-// the work is ordered or split. One unit is 2^-56: per-tap energies (≥ 1e-12) keep at least
-// 5 significant digits, and the largest possible bin, the whole sphere of
+// spans n bins costs at most six integer additions, not n; integer sums are
+// exact and independent of their order, so frames stay byte-identical
+// however the work is ordered or split. One unit is 2^-56: per-tap energies
+// (≥ 1e-12) keep at least 5 significant digits. No term ever exceeds the
+// energy it comes from, and the largest possible total, the whole sphere of
 // 4π sr at unit reflectivity, stays 10× below the int64 limit.
 class BinAccumulator {
 public:
@@ -35,7 +37,40 @@ public:
     // outside the window is dropped.
     void add(int beam, double lo, double hi, double energy);
     // Same, in bin units from min_range: the hot path, inlined into the binner.
-    [[gnu::always_inline]] inline void addBinUnits(int beam, float x0, float x1, float energy);
+    void addBinUnits(int beam, float x0, float x1, float energy) {
+        const int bins = window_.bins;
+        if (!(x1 >= 0.0f) || !(x0 < bins)) return;  // also refuses NaN
+        std::int64_t* d = diff_.data() + static_cast<size_t>(beam) * (bins + 1);
+        const float width = x1 - x0;
+        if (width < 1e-6f) {
+            const int k = std::max(0, static_cast<int>(x0));
+            d[k] += units(energy);
+            d[k + 1] -= units(energy);
+            return;
+        }
+        // Clamped before the casts, which are undefined out of int range.
+        const int first = static_cast<int>(std::max(x0, 0.0f));
+        const int last = static_cast<int>(std::min(x1, bins - 0.5f));
+        const float perBin = energy / width;  // at most `energy` whenever a bin is wholly covered
+        if (first == last) {
+            const std::int64_t e = units(energy * (std::min(x1, first + 1.0f) - std::max(x0, float(first))) / width);
+            d[first] += e;
+            d[first + 1] -= e;
+            return;
+        }
+        // The first and last bins are partly covered, every bin between fully.
+        const std::int64_t eFirst = units(energy * (first + 1.0f - std::max(x0, float(first))) / width);
+        const std::int64_t eLast = units(energy * (std::min(x1, last + 1.0f) - last) / width);
+        d[first] += eFirst;
+        d[first + 1] -= eFirst;
+        d[last] += eLast;
+        d[last + 1] -= eLast;
+        if (last > first + 1) {
+            const std::int64_t eFull = units(perBin);
+            d[first + 1] += eFull;
+            d[last] -= eFull;
+        }
+    }
 
     // Writes beams × bins (beam-major) energies to `out`.
     void finish(std::vector<float>& out) const;
@@ -44,6 +79,12 @@ public:
     const RangeWindow& window() const { return window_; }
 
 private:
+    static constexpr double kUnitsPerEnergy = 72057594037927936.0;  // 2^56
+    // Energies are never negative, so adding ½ and truncating rounds them.
+    static std::int64_t units(float energy) {
+        return static_cast<std::int64_t>(static_cast<double>(energy) * kUnitsPerEnergy + 0.5);
+    }
+
     RangeWindow window_;
     int beams_;
     std::vector<std::int64_t> diff_;  // beams × (bins + 1)
