@@ -205,7 +205,7 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
             int k = 0;
             while (k < int(f.bins()) && f.data[b * f.bins() + k] == 0.0f) ++k;
             if (first < c.maxRange && k < int(f.bins())) {
-                // The start of the first bin with energy, against the geometry.
+                // The centre of the first bin with energy, against the geometry.
                 rangeError += std::abs(c.minRange + k * c.binLength() + c.binLength() / 2 - first);
                 ++rangeBeams;
             }

@@ -75,19 +75,19 @@ TEST(BeamLut, APixelStraddlingABeamEdgeIsSplitInProportion) {
 }
 
 TEST(BeamLut, APixelStraddlingTheApertureEdgeKeepsOnlyItsInsidePart) {
-    // 2 rows over an aperture opened exactly to ±5° at the centre column:
-    // with 3 rows, the top and bottom rows are partly outside.
+    // One column (u = 0) of 3 rows, each tan 5° tall, over a ±5° aperture:
+    // the aperture edges w = ±tan 5° cut the outer rows in half.
     auto c = fls(10, 10, 1);
     c.renderSize = sonar::RenderSize{1, 3};
     auto views = sonar::planViews(c);
-    views[0].tanHalfHeight = 1.5 * std::tan(deg2rad(5)) / (1.0 / 3 * 1.5 + 0.5) ;  // 2 rows and a half inside
+    views[0].tanHalfHeight = 1.5 * std::tan(deg2rad(5));
     const auto taps = sonar::buildBeamLut(views[0], c);
     ASSERT_EQ(taps.size(), 3u);
-    for (const auto& t : taps) {
-        if (t.pixel == 1) EXPECT_FLOAT_EQ(t.rowWidth, 1.0f);
-        else {
-            EXPECT_LT(t.rowWidth, 1.0f);
-            EXPECT_NEAR(t.rowCentre, t.pixel == 0 ? 0.5 - t.rowWidth / 2 : -0.5 + t.rowWidth / 2, 1e-6);
-        }
-    }
+    EXPECT_NEAR(taps[0].rowWidth, 0.5, 1e-6);   // bottom row: its upper half
+    EXPECT_NEAR(taps[0].rowCentre, 0.25, 1e-6);
+    EXPECT_NEAR(taps[1].rowWidth, 1.0, 1e-6);
+    EXPECT_NEAR(taps[1].rowCentre, 0.0, 1e-6);
+    EXPECT_NEAR(taps[2].rowWidth, 0.5, 1e-6);   // top row: its lower half
+    EXPECT_NEAR(taps[2].rowCentre, -0.25, 1e-6);
+    EXPECT_NEAR(taps[0].solidAngle, taps[2].solidAngle, 1e-12);
 }

@@ -135,11 +135,15 @@ TEST(FlsRender, BeamEdgesMatchTheConfiguredAzimuths) {
             EXPECT_EQ(e, 0.0) << "beam " << b;
         }
     }
-    // The two beams at the edge share what the one straddling column gives.
-    const double e159 = beamEnergy(r.frame, 159), e160 = beamEnergy(r.frame, 160);
-    const double full = expected(edge - c.beamWidth(), edge);
-    EXPECT_NEAR(e159 + e160, full, full / 2);
-    EXPECT_LT(e160, full / 2);
+    // At the edge itself the wall is drawn by whole pixels (a pixel is in
+    // when its centre is): beam 159 may lose, or beam 160 gain, at most the
+    // half of the edge pixel that lies past the edge.
+    const auto& view = r.views[1];
+    const double uEdge = std::tan(edge - view.yaw), du = 2 * view.tanHalfWidth / view.width;
+    const double halfPixel = 0.5 * (std::atan(uEdge + du) - std::atan(uEdge));
+    const double perRadian = expected(edge - c.beamWidth(), edge) / c.beamWidth();
+    EXPECT_NEAR(beamEnergy(r.frame, 159), expected(edge - c.beamWidth(), edge), 1.01 * halfPixel * perRadian);
+    EXPECT_LE(beamEnergy(r.frame, 160), 1.01 * halfPixel * perRadian);
 }
 
 TEST(FlsRender, GBufferHoldsUnclampedRangeCosineAndReflectivity) {
@@ -264,6 +268,6 @@ TEST(FlsRender, FrameCarriesItsGeometryAndMetadata) {
 TEST(FlsRender, TheContextIsACompatibilityProfileOnARealRenderer) {
     const auto& info = context().info();
     EXPECT_FALSE(info.version.empty());
-    EXPECT_NE(info.version.find("Compatibility"), std::string::npos) << info.version;
+    EXPECT_FALSE(info.coreProfile) << info.version;
     EXPECT_FALSE(info.renderer.empty());
 }

@@ -131,6 +131,18 @@ TEST(RangeBinner, MissesAddNothing) {
     EXPECT_EQ(sum(data), 0.0);
 }
 
+TEST(RangeBinner, ExtremeIntervalsStayFiniteAndConserveEnergy) {
+    const RangeWindow w{0.0, 50.0, 500};
+    // 2e-5 m wide: a huge energy density that must not overflow.
+    EXPECT_NEAR(spread(w, {{20.05 - 1e-5, 20.05 + 1e-5}})[200], 1.0, 1e-6);
+    // Straddling two bins by a hair.
+    const auto two = spread(w, {{20.1 - 1e-5, 20.1 + 1e-5}});
+    EXPECT_NEAR(two[200] + two[201], 1.0, 1e-5);
+    // Astronomically wide, or NaN: nothing undefined, nothing non-finite.
+    for (const auto& bins : {spread(w, {{-1e30, 1e30}}), spread(w, {{NAN, 20.0}}), spread(w, {{20.0, INFINITY}})})
+        for (float v : bins) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+}
+
 TEST(RangeBinner, SumsAreExactWhateverTheOrder) {
     // Fixed-point sums do not depend on the order of the additions.
     const RangeWindow w{0.0, 10.0, 100};

@@ -20,14 +20,18 @@ std::string errorOf(const sonar::FlsConfig& c) {
     return "";
 }
 
+// The error for a config file holding `text`, with the file's path replaced by FILE.
 std::string yamlError(const std::string& text) {
     test::TempDir dir;
+    const auto file = dir.write("c.yaml", text);
     daemon::RunConfig c;
     try {
-        daemon::loadConfigFile(dir.write("c.yaml", text), c);
+        daemon::loadConfigFile(file, c);
         daemon::validate(c);
     } catch (const ConfigError& e) {
-        return e.what();
+        std::string msg = e.what();
+        if (msg.rfind(file.string(), 0) == 0) msg = "FILE" + msg.substr(file.string().size());
+        return msg;
     }
     return "";
 }
@@ -71,14 +75,17 @@ TEST(RunConfig, TheDemoConfigLoads) {
 }
 
 TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
-    EXPECT_NE(yamlError("sonar: {bins: 0}\nscene: x.sdf\n").find("bins: must be within"), std::string::npos);
-    EXPECT_NE(yamlError("sonar: {bins: many}\n").find("sonar.bins: expected a whole number"), std::string::npos);
-    EXPECT_NE(yamlError("sonar: {colour: red}\n").find("sonar.colour: unknown key"), std::string::npos);
-    EXPECT_NE(yamlError("speed: 3\n").find("speed: unknown key"), std::string::npos);
-    EXPECT_NE(yamlError("sonar: [1, 2\n").find("invalid YAML"), std::string::npos);
-    EXPECT_NE(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n").find("vehicle_pose: must be finite"), std::string::npos);
-    EXPECT_NE(yamlError("sonar: {type: sss}\n").find("sonar.type: only 'fls'"), std::string::npos);
-    EXPECT_NE(yamlError("sonar: {mount: {xyz: [1, 2]}}\n").find("sonar.mount.xyz: expected a list of 3 numbers"), std::string::npos);
+    EXPECT_EQ(yamlError("sonar: {bins: 0}\nscene: x.sdf\n"), "FILE: bins: must be within [1, 16384], got 0");
+    EXPECT_EQ(yamlError("sonar: {bins: many}\n").rfind("FILE: sonar.bins: expected a whole number", 0), 0u);
+    EXPECT_EQ(yamlError("sonar: {colour: red}\n"), "FILE: sonar.colour: unknown key");
+    EXPECT_EQ(yamlError("speed: 3\n").rfind("FILE: speed: unknown key", 0), 0u);
+    EXPECT_EQ(yamlError("sonar: [1, 2\n").rfind("FILE: invalid YAML", 0), 0u);
+    EXPECT_EQ(yamlError("scene: [a, b]\n").rfind("FILE: scene: expected a string", 0), 0u);
+    EXPECT_EQ(yamlError("gl: vulkan\n").rfind("FILE: gl: unknown backend 'vulkan'", 0), 0u);
+    EXPECT_EQ(yamlError("sonar: {type: sss}\n"), "FILE: sonar.type: only 'fls' is supported, got 'sss'");
+    EXPECT_EQ(yamlError("sonar: {mount: {xyz: [1, 2]}}\n"), "FILE: sonar.mount.xyz: expected a list of 3 numbers");
+    // NaN poses pass YAML but not validation, which knows no file.
+    EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "vehicle_pose: must be finite (got NaN or infinity)");
     daemon::RunConfig c;
     try {
         daemon::loadConfigFile("/nonexistent/c.yaml", c);
@@ -86,6 +93,15 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     } catch (const ConfigError& e) {
         EXPECT_STREQ(e.what(), "config file not found: /nonexistent/c.yaml");
     }
+}
+
+TEST(RunConfig, ResourcePathIsOneFolderOrAList) {
+    test::TempDir dir;
+    daemon::RunConfig one, two;
+    daemon::loadConfigFile(dir.write("one.yaml", "resource_path: models\n"), one);
+    daemon::loadConfigFile(dir.write("two.yaml", "resource_path: [a, /abs/b]\n"), two);
+    EXPECT_EQ(one.resourcePaths, std::vector<std::filesystem::path>{dir.path() / "models"});
+    EXPECT_EQ(two.resourcePaths, (std::vector<std::filesystem::path>{dir.path() / "a", "/abs/b"}));
 }
 
 TEST(RunConfig, PosesParseInMetresAndDegrees) {

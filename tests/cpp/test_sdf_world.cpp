@@ -127,6 +127,30 @@ TEST(SdfWorld, AScaledMeshRendersAtItsComposedPose) {
     EXPECT_GT(frame.data[90], 0.99 * beamEnergy(frame, 0));
 }
 
+TEST(SdfWorld, EveryMeshFormatRendersWithTrueNormals) {
+    // A cube 2 m wide whose face is 9.05 m ahead fills a 4° × 4° beam; the
+    // face is normal to x, so cos ψ = cos θ cos φ and the beam returns
+    // μ (sin φ1 − sin φ0)(θh + sin 2θh / 2) = 2 sin 2° (2° + sin 4° / 2) in rad.
+    // The DAE and PLY files carry no normals: they must not be shaded with
+    // whatever normal the previous mesh left in GL.
+    TempDir dir;
+    sonar::FlsConfig c;
+    c.fovHorizontal = c.apertureVertical = deg2rad(4);
+    c.beams = 1;
+    c.minRange = 0;
+    c.maxRange = 20;
+    const double half = deg2rad(2);
+    const double expected = 2 * std::sin(half) * (half + std::sin(2 * half) / 2);
+    for (const char* ext : {"obj", "stl", "dae", "ply", "obj"}) {
+        const std::string mesh = std::string("cube.") + ext;
+        if (!fs::exists(dir.path() / mesh)) fs::copy_file(dataDir() / "meshes" / mesh, dir.path() / mesh);
+        const auto file = dir.write(std::string("w_") + ext + ".sdf", world(meshVisual("cube", "10.05 0 0 0 0 0", mesh, 2)));
+        const auto sceneGraph = scene::loadSdfWorld(file, scene::ResourceResolver());
+        daemon::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
+        EXPECT_NEAR(beamEnergy(pipeline.ping(Pose(), 0), 0) / expected, 1.0, 0.01) << mesh;
+    }
+}
+
 TEST(SdfWorld, AMissingSceneFileIsNamed) {
     EXPECT_NE(errorOf("/nonexistent/world.sdf").find("scene file not found: /nonexistent/world.sdf"), std::string::npos);
 }
@@ -167,6 +191,15 @@ TEST(SdfWorld, AReflectivityOutsideZeroToOneNamesTheVisual) {
     const auto file = dir.write("w.sdf", world(model("shiny", "0 0 0 0 0 0", "<box><size>1 1 1</size></box>", 1.5)));
     const std::string e = errorOf(file);
     EXPECT_NE(e.find("shiny::link::visual: sonarsim:reflectivity must be within [0, 1], got 1.5"), std::string::npos) << e;
+}
+
+TEST(SdfWorld, ANonNumericReflectivityNamesTheVisual) {
+    TempDir dir;
+    const std::string visual = "<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry>"
+                               "<box><size>1 1 1</size></box></geometry><sonarsim:reflectivity>shiny"
+                               "</sonarsim:reflectivity></visual></link></model>";
+    const std::string e = errorOf(dir.write("w.sdf", world(visual)));
+    EXPECT_NE(e.find("m::l::v: sonarsim:reflectivity must be a number, got 'shiny'"), std::string::npos) << e;
 }
 
 TEST(SdfWorld, AnUnsupportedGeometryNamesTheVisual) {

@@ -62,7 +62,7 @@ TEST(ViewPlan, PixelPitchIsTheFinerOfHalfABeamAndTwoBinsAtMaxRange) {
 }
 
 TEST(ViewPlan, AViewNeverExceedsFourMegapixels) {
-    // 8192 bins over 50 m would ask for 0.014° pixels: 2 × 17 Mpx.
+    // 8192 bins over 50 m would ask for 0.014° pixels: 4773 × 1683, 8 Mpx a view.
     for (const auto& v : sonar::planViews(fls(120, 20, 256, 8192))) {
         EXPECT_LE(double(v.width) * v.height, sonar::ViewPlanRules::kMaxPixelsPerView * 1.01);
         EXPECT_GT(double(v.width) * v.height, sonar::ViewPlanRules::kMaxPixelsPerView * 0.99);
@@ -74,7 +74,7 @@ TEST(ViewPlan, SizesStayWithinLimitsAndTheOverrideWins) {
     const auto tiny = sonar::planViews(fls(1, 1, 1, 1));
     EXPECT_EQ(tiny[0].width, sonar::ViewPlanRules::kMinPixels);
     EXPECT_EQ(tiny[0].height, sonar::ViewPlanRules::kMinPixels);
-    const auto wide = sonar::planViews(fls(90, 1, 2048, 16384));  // 4 Mpx would be 46000 × 90
+    const auto wide = sonar::planViews(fls(90, 1, 2048, 16384));  // asks 16550 × 204 (3.4 Mpx): the side limit applies
     EXPECT_EQ(wide[0].width, sonar::ViewPlanRules::kMaxPixels);
     FlsConfig c = fls(120, 20);
     c.renderSize = sonar::RenderSize{640, 48};

@@ -158,7 +158,7 @@ def test_a_broken_config_file_is_named(sonarsimd, run, tmp_path):
     cfg = tmp_path / "c.yaml"
     cfg.write_text("sonar: {bins: -3}\nscene: world.sdf\n")
     p = run(sonarsimd, "--once", "--config", cfg)
-    assert p.returncode == 2 and "bins: must be within" in p.stderr
+    assert p.returncode == 2 and f"{cfg}: bins: must be within" in p.stderr
     p = run(sonarsimd, "--once", "--config", tmp_path / "none.yaml")
     assert p.returncode == 2 and f"config file not found: {tmp_path / 'none.yaml'}" in p.stderr
 

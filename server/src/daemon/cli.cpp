@@ -73,7 +73,7 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
         try {
             c.backend = gl::parseBackend(*gl);
         } catch (const std::invalid_argument& e) {
-            throw sonar::ConfigError(e.what());
+            throw sonar::ConfigError(std::string("--gl: ") + e.what());
         }
     }
     if (pose) c.vehiclePose = parsePose(*pose, "--pose");

@@ -82,7 +82,11 @@ int run(int argc, char** argv) {
     std::cout << "\n";
 
     daemon::StageTimings t;
-    const sonar::SonarFrame frame = pipeline.ping(config.sonarPose(), 0.0, &t);
+    sonar::BinningStats stats;
+    const sonar::SonarFrame frame = pipeline.ping(config.sonarPose(), 0.0, &t, &stats);
+    if (stats.rejected > 0)
+        std::cerr << "sonarsimd: warning: " << stats.rejected
+                  << " pixel parts had non-finite G-buffer values and were left out\n";
     std::printf("frame: %zu beams x %zu bins; render %.2f ms, readback %.2f ms, binning %.2f ms, "
                 "total %.2f ms (first frame, includes shader compilation)\n",
                 frame.beams(), frame.bins(), t.renderMs, t.readbackMs, t.binningMs, t.totalMs);

@@ -26,6 +26,11 @@ T scalar(const YAML::Node& node, const std::string& key) {
     }
 }
 
+std::string text(const YAML::Node& node, const std::string& key) {
+    if (!node.IsScalar()) throw ConfigError(key + ": expected a string, got '" + YAML::Dump(node) + "'");
+    return node.as<std::string>();
+}
+
 Pose yamlPose(const YAML::Node& node, const std::string& key) {
     if (!node.IsMap()) throw ConfigError(key + ": expected {xyz: [x, y, z], rpy_deg: [roll, pitch, yaw]}");
     double v[6] = {0, 0, 0, 0, 0, 0};
@@ -50,7 +55,7 @@ void readSonar(const YAML::Node& node, RunConfig& c) {
         const YAML::Node& v = kv.second;
         auto& s = c.sonar;
         if (key == "type") {
-            if (v.as<std::string>() != "fls") throw ConfigError("sonar.type: only 'fls' is supported, got '" + v.as<std::string>() + "'");
+            if (text(v, "sonar.type") != "fls") throw ConfigError("sonar.type: only 'fls' is supported, got '" + text(v, "sonar.type") + "'");
         } else if (key == "mount") c.mountPose = yamlPose(v, "sonar.mount");
         else if (key == "fov_deg") s.fovHorizontal = deg2rad(scalar<double>(v, "sonar.fov_deg"));
         else if (key == "aperture_deg") s.apertureVertical = deg2rad(scalar<double>(v, "sonar.aperture_deg"));
@@ -84,12 +89,16 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
         for (const auto& kv : root) {
             const auto key = kv.first.as<std::string>();
             const YAML::Node& v = kv.second;
-            if (key == "scene") c.scene = base / v.as<std::string>();
+            if (key == "scene") c.scene = base / text(v, "scene");
             else if (key == "resource_path") {
-                for (const auto& p : v) c.resourcePaths.push_back(base / p.as<std::string>());
+                // One folder or a list of them.
+                if (v.IsSequence())
+                    for (const auto& p : v) c.resourcePaths.push_back(base / text(p, "resource_path"));
+                else
+                    c.resourcePaths.push_back(base / text(v, "resource_path"));
             } else if (key == "gl") {
                 try {
-                    c.backend = gl::parseBackend(v.as<std::string>());
+                    c.backend = gl::parseBackend(text(v, "gl"));
                 } catch (const std::invalid_argument& e) {
                     throw ConfigError(std::string("gl: ") + e.what());
                 }
@@ -97,6 +106,7 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
             else if (key == "sonar") readSonar(v, c);
             else throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonar)");
         }
+        sonar::validate(c.sonar);
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
     } catch (const YAML::Exception& e) {

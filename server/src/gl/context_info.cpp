@@ -19,7 +19,7 @@ Backend parseBackend(const std::string& name) {
     if (name == "egl-device") return Backend::EglDevice;
     if (name == "egl-surfaceless") return Backend::EglSurfaceless;
     if (name == "osmesa") return Backend::OSMesa;
-    throw std::invalid_argument("--gl: unknown backend '" + name +
+    throw std::invalid_argument("unknown backend '" + name +
                                 "' (expected auto, egl-device, egl-surfaceless or osmesa)");
 }
 
@@ -42,7 +42,8 @@ void HeadlessContext::queryInfo(const std::string& backend) {
         throw ContextError(backend + ": GL_VERSION is null; GL entry points do not reach this context");
     GLint profile = 0;
     glGetIntegerv(kContextProfileMask, &profile);
-    if (profile & kCoreProfileBit)
+    info_.coreProfile = (profile & kCoreProfileBit) != 0;
+    if (info_.coreProfile)
         throw ContextError(backend + ": got a core-profile context (" + info_.version +
                            "); Debian's OSG needs a compatibility profile");
 }

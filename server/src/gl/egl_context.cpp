@@ -27,6 +27,22 @@ Fn eglProc(const char* name) {
 class EglContext final : public HeadlessContext {
 public:
     EglContext(EGLDisplay display, const std::string& backend) : display_(display) {
+        try {
+            init(backend);
+        } catch (...) {
+            destroy();
+            throw;
+        }
+    }
+
+    ~EglContext() override { destroy(); }
+
+    bool makeCurrent() override {
+        return eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_TRUE;
+    }
+
+private:
+    void init(const std::string& backend) {
         EGLint major = 0, minor = 0;
         if (!eglInitialize(display_, &major, &minor))
             throw ContextError(backend + ": " + eglErrorText("eglInitialize"));
@@ -50,17 +66,12 @@ public:
         queryInfo(backend);
     }
 
-    ~EglContext() override {
+    void destroy() {
         eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
         eglTerminate(display_);
     }
 
-    bool makeCurrent() override {
-        return eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) == EGL_TRUE;
-    }
-
-private:
     EGLDisplay display_;
     EGLContext context_ = EGL_NO_CONTEXT;
 };

@@ -16,8 +16,13 @@ public:
                                OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
         context_ = OSMesaCreateContextAttribs(attribs, nullptr);
         if (!context_) throw ContextError("osmesa: OSMesaCreateContextAttribs failed");
-        if (!makeCurrent()) throw ContextError("osmesa: OSMesaMakeCurrent failed");
-        queryInfo("osmesa");
+        try {
+            if (!makeCurrent()) throw ContextError("osmesa: OSMesaMakeCurrent failed");
+            queryInfo("osmesa");
+        } catch (...) {
+            OSMesaDestroyContext(context_);
+            throw;
+        }
     }
     ~OSMesaHeadlessContext() override { OSMesaDestroyContext(context_); }
 

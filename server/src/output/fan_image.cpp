@@ -42,18 +42,23 @@ void writeFanImage(const sonar::SonarFrame& f, const std::filesystem::path& file
         }
 
     // For each output pixel, the (bin, beam) coordinate to sample.
-    cv::Mat mapX(height, width, CV_32F), mapY(height, width, CV_32F);
+    cv::Mat mapX(height, width, CV_32F), mapY(height, width, CV_32F), outside(height, width, CV_8U);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const double px = xMin + (x + 0.5) / scale, py = yMax - (y + 0.5) / scale;
             const double r = std::hypot(px, py) * rMax;
             const double a = std::atan2(px, py);
             const bool inside = r >= rMin && r <= rMax && a >= a0 && a <= a1;
-            mapX.at<float>(y, x) = inside ? static_cast<float>((r - rMin) / (rMax - rMin) * bins - 0.5) : -10.f;
-            mapY.at<float>(y, x) = inside ? static_cast<float>((a - a0) / (a1 - a0) * beams - 0.5) : -10.f;
+            mapX.at<float>(y, x) = inside ? static_cast<float>((r - rMin) / (rMax - rMin) * bins - 0.5) : 0.f;
+            mapY.at<float>(y, x) = inside ? static_cast<float>((a - a0) / (a1 - a0) * beams - 0.5) : 0.f;
+            outside.at<unsigned char>(y, x) = inside ? 0 : 255;
         }
     cv::Mat fan, fan8, colour;
-    cv::remap(db, fan, mapX, mapY, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    // Outside the fan the maps point far off the grid; at its rim they point
+    // half a cell out, where replicating the edge keeps outer beams and bins
+    // (and the ±180° seam of a 360° fan) from being blended with black.
+    cv::remap(db, fan, mapX, mapY, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    fan.setTo(0, outside);
     fan.convertTo(fan8, CV_8U);
     cv::applyColorMap(fan8, colour, cv::COLORMAP_INFERNO);
     if (!cv::imwrite(file.string(), colour)) throw std::runtime_error("cannot write " + file.string());

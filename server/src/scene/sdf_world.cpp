@@ -87,12 +87,18 @@ private:
     double reflectivity(const sdf::Visual& visual, const std::string& name) const {
         sdf::ElementPtr e = visual.Element();
         if (!e || !e->HasElement("sonarsim:reflectivity")) return kDefaultReflectivity;
-        const auto value = e->GetElement("sonarsim:reflectivity")->Get<double>();
-        if (!(value >= 0.0 && value <= 1.0)) {
-            std::ostringstream os;
-            os << where(name) << ": sonarsim:reflectivity must be within [0, 1], got " << value;
-            throw SceneError(os.str());
+        // Read the text: sdformat's Get<double>() turns "shiny" into 0 with a warning.
+        const std::string text = e->GetElement("sonarsim:reflectivity")->GetValue()->GetAsString();
+        double value = 0;
+        try {
+            size_t used = 0;
+            value = std::stod(text, &used);
+            if (text.find_first_not_of(" \t\n", used) != std::string::npos) throw std::invalid_argument(text);
+        } catch (const std::exception&) {
+            throw SceneError(where(name) + ": sonarsim:reflectivity must be a number, got '" + text + "'");
         }
+        if (!(value >= 0.0 && value <= 1.0))
+            throw SceneError(where(name) + ": sonarsim:reflectivity must be within [0, 1], got " + text);
         return value;
     }
 
