@@ -37,7 +37,7 @@ public:
     // outside the window is dropped.
     void add(int beam, double lo, double hi, double energy);
     // Same, in bin units from min_range: the hot path, inlined into the binner.
-    void addBinUnits(int beam, float x0, float x1, float energy) {
+    [[gnu::always_inline]] void addBinUnits(int beam, float x0, float x1, float energy) {
         const int bins = window_.bins;
         if (!(x1 >= 0.0f) || !(x0 < bins)) return;  // also refuses NaN
         std::int64_t* d = diff_.data() + static_cast<size_t>(beam) * (bins + 1);
@@ -51,22 +51,24 @@ public:
         // Clamped before the casts, which are undefined out of int range.
         const int first = static_cast<int>(std::max(x0, 0.0f));
         const int last = static_cast<int>(std::min(x1, bins - 0.5f));
-        const float perBin = energy / width;  // at most `energy` whenever a bin is wholly covered
+        // Every term is `energy` times a fraction of the interval, so none
+        // exceeds `energy`, however narrow the interval.
+        const float share = energy / width;  // per bin wholly covered; used only when width > 1
         if (first == last) {
-            const std::int64_t e = units(energy * (std::min(x1, first + 1.0f) - std::max(x0, float(first))) / width);
+            const std::int64_t e = units(share * (std::min(x1, first + 1.0f) - std::max(x0, float(first))));
             d[first] += e;
             d[first + 1] -= e;
             return;
         }
         // The first and last bins are partly covered, every bin between fully.
-        const std::int64_t eFirst = units(energy * (first + 1.0f - std::max(x0, float(first))) / width);
-        const std::int64_t eLast = units(energy * (std::min(x1, last + 1.0f) - last) / width);
+        const std::int64_t eFirst = units(share * (first + 1.0f - std::max(x0, float(first))));
+        const std::int64_t eLast = units(share * (std::min(x1, last + 1.0f) - last));
         d[first] += eFirst;
         d[first + 1] -= eFirst;
         d[last] += eLast;
         d[last + 1] -= eLast;
         if (last > first + 1) {
-            const std::int64_t eFull = units(perBin);
+            const std::int64_t eFull = units(share);
             d[first + 1] += eFull;
             d[last] -= eFull;
         }
