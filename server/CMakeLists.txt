@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 find_package(PkgConfig REQUIRED)
 find_package(OpenSceneGraph REQUIRED COMPONENTS osgViewer osgDB osgUtil)
 find_package(OpenThreads REQUIRED)
+find_package(Threads REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(sdformat12 REQUIRED)
@@ -59,7 +60,7 @@ target_compile_definitions(sonarsim_core PUBLIC
   SONARSIM_SOURCE_DIR="${SONARSIM_ROOT}" SONARSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sonarsim_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} ${OPENTHREADS_LIBRARIES}
-  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
+  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
 set_target_properties(sonarsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

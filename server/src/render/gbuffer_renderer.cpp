@@ -90,6 +90,9 @@ GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg:
     // One thread owns the context; OSG must not hop threads or release it.
     viewer_->setThreadingModel(osgViewer::Viewer::SingleThreaded);
     viewer_->setReleaseContextAtEndOfFrameHint(false);
+    // OSG would pin the calling thread, and every thread it starts later, to
+    // core 0; the daemon's other threads must keep the whole machine.
+    viewer_->setUseConfigureAffinity(false);
 
     osg::ref_ptr<osg::Group> root = new osg::Group;
     root->addChild(scene);

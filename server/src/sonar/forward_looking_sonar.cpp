@@ -1,6 +1,8 @@
 #include "sonar/forward_looking_sonar.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <thread>
 
 #include "sonar/view_plan.hpp"
 
@@ -14,7 +16,7 @@ const FlsConfig& validated(const FlsConfig& c) {
 }  // namespace
 
 ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config)
-    : config_(validated(config)), bins_(config.beams, {config.minRange, config.maxRange, config.bins}) {
+    : config_(validated(config)) {
     views_ = planViews(config_);
     for (const auto& v : views_) luts_.push_back(buildBeamLut(v, config_));
     for (int b = 0; b < config_.beams; ++b)
@@ -22,6 +24,8 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config)
             static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamWidth()));
     for (int k = 0; k < config_.bins; ++k)
         binRanges_.push_back(static_cast<float>(config_.minRange + (k + 0.5) * config_.binLength()));
+    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, views_.size());
+    workers_.assign(threads, BinAccumulator(config_.beams, {config_.minRange, config_.maxRange, config_.bins}));
 }
 
 SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers,
@@ -43,15 +47,29 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
         if (gbuffers[i].width != views_[i].width || gbuffers[i].height != views_[i].height)
             throw std::logic_error("makeFrame: G-buffer size does not match its view");
 
-    bins_.clear();
-    BinningStats total;
-    for (size_t i = 0; i < views_.size(); ++i) {
-        const BinningStats s = accumulate(gbuffers[i], luts_[i], bins_);
-        total.hits += s.hits;
-        total.rejected += s.rejected;
+    // Worker w bins views w, w + n, ...; worker 0 runs on this thread.
+    std::vector<BinningStats> partial(workers_.size());
+    auto work = [&](size_t w) {
+        workers_[w].clear();
+        for (size_t i = w; i < views_.size(); i += workers_.size()) {
+            const BinningStats s = accumulate(gbuffers[i], luts_[i], workers_[w]);
+            partial[w].hits += s.hits;
+            partial[w].rejected += s.rejected;
+        }
+    };
+    std::vector<std::thread> threads;
+    for (size_t w = 1; w < workers_.size(); ++w) threads.emplace_back(work, w);
+    work(0);
+    for (auto& t : threads) t.join();
+    for (size_t w = 1; w < workers_.size(); ++w) workers_[0].merge(workers_[w]);
+    workers_[0].finish(f.data);
+    if (stats) {
+        *stats = {};
+        for (const auto& s : partial) {
+            stats->hits += s.hits;
+            stats->rejected += s.rejected;
+        }
     }
-    bins_.finish(f.data);
-    if (stats) *stats = total;
     return f;
 }
 

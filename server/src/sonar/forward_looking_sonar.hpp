@@ -19,7 +19,9 @@ public:
     const FlsConfig& config() const { return config_; }
     const std::vector<render::ViewSpec>& views() const { return views_; }
 
-    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`.
+    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Views are
+    // binned in parallel, up to one thread per core; integer sums make the
+    // frame independent of how the work was shared.
     SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
                          std::uint64_t pingNumber, double timestamp, BinningStats* stats = nullptr);
 
@@ -29,7 +31,7 @@ private:
     std::vector<std::vector<PixelTap>> luts_;
     std::vector<float> beamAzimuths_;
     std::vector<float> binRanges_;
-    BinAccumulator bins_;  // kept between frames: no allocation per ping
+    std::vector<BinAccumulator> workers_;  // one per binning thread, kept between frames
 };
 
 }  // namespace sonarsim::sonar

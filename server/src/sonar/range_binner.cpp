@@ -12,6 +12,10 @@ BinAccumulator::BinAccumulator(int beams, const RangeWindow& window)
 
 void BinAccumulator::clear() { std::fill(diff_.begin(), diff_.end(), 0); }
 
+void BinAccumulator::merge(const BinAccumulator& other) {
+    for (size_t i = 0; i < diff_.size(); ++i) diff_[i] += other.diff_[i];
+}
+
 void BinAccumulator::add(int beam, double lo, double hi, double energy) {
     const double scale = window_.bins / (window_.maxRange - window_.minRange);
     addBinUnits(beam, static_cast<float>((lo - window_.minRange) * scale),

@@ -77,6 +77,8 @@ public:
     // Writes beams × bins (beam-major) energies to `out`.
     void finish(std::vector<float>& out) const;
     void clear();
+    // Adds another accumulator of the same shape (exact, like every sum here).
+    void merge(const BinAccumulator& other);
 
     const RangeWindow& window() const { return window_; }
 
