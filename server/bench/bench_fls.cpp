@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <osg/Notify>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -239,6 +240,7 @@ int main(int argc, char** argv) {
     app.add_option("--gl", glName, "GL backend (auto, egl-device, egl-surfaceless)");
     app.add_option("--out", outDir, "folder for fls.json and fls.md");
     CLI11_PARSE(app, argc, argv);
+    osg::setNotifyLevel(osg::WARN);  // as sonarsimd does
 
     try {
         daemon::RunConfig rc;

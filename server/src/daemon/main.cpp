@@ -1,6 +1,8 @@
 // sonarsimd: loads the scene, renders the sonar and writes its frame.
 #include <unistd.h>
 
+#include <osg/Notify>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -99,6 +101,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
     // Keep log lines even if the process dies.
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    // OSG's notices (an OBJ file without materials, ...) are noise here.
+    osg::setNotifyLevel(osg::WARN);
     try {
         return run(argc, argv);
     } catch (const sonar::ConfigError& e) {
