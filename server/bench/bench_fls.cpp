@@ -50,6 +50,13 @@ std::string cpuModel() {
     return "unknown";
 }
 
+// A path as the report should show it: relative to where `make bench` runs
+// when it lies below, so that reports name no machine's folders.
+std::string shownPath(const fs::path& p) {
+    const fs::path rel = fs::absolute(p).lexically_relative(fs::current_path());
+    return !rel.empty() && *rel.begin() != ".." ? rel.string() : p.string();
+}
+
 double peakRssMb() {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
@@ -264,7 +271,7 @@ int main(int argc, char** argv) {
             {"date", date},
             {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
             {"gl", {{"backend", info.backend}, {"vendor", info.vendor}, {"renderer", info.renderer}, {"version", info.version}}},
-            {"sonar", {{"config", config}, {"fov_deg", rad2deg(s.fovHorizontal)}, {"aperture_deg", rad2deg(s.apertureVertical)},
+            {"sonar", {{"config", shownPath(config)}, {"fov_deg", rad2deg(s.fovHorizontal)}, {"aperture_deg", rad2deg(s.apertureVertical)},
                        {"beams", s.beams}, {"bins", s.bins}, {"max_range", s.maxRange}}},
             {"frames", frames},
             {"warmup", warmup},
