@@ -111,6 +111,31 @@ TEST(RangeBinner, AHugeRangeGradientAtGrazingIncidenceIsBounded) {
     for (float v : data) ASSERT_TRUE(std::isfinite(v));
 }
 
+TEST(RangeBinner, AHugeGradientCannotMoveAPartialTapFarFromItsPixel) {
+    // Upper half of a pixel at 10 m with a 1e30 m/row gradient: its centre
+    // moves at most r/4 and its spread at most r/2, so it lands in 10–15 m.
+    const sonar::PixelTap upperHalf{0, 0, 0.01f, 0, 1, 0.25f, 0.5f};
+    const auto data = binned(onePixel(10, 1, 1, 1e30f), {upperHalf}, {0.0, 50.0, 500}, 1);
+    EXPECT_EQ(data[99], 0.0f);
+    EXPECT_GT(data[100], 0.0f);
+    EXPECT_GT(data[149], 0.0f);
+    EXPECT_EQ(data[150], 0.0f);
+    EXPECT_NEAR(sum(data), 0.01, 1e-6);
+}
+
+TEST(RangeBinner, MergedAccumulatorsEqualOne) {
+    const RangeWindow w{0.0, 10.0, 100};
+    sonar::BinAccumulator all(2, w), a(2, w), b(2, w);
+    for (auto* acc : {&all, &a}) acc->add(0, 1.234, 5.678, 0.3);
+    for (auto* acc : {&all, &b}) acc->add(1, 2.0, 2.05, 0.7);
+    for (auto* acc : {&all, &b}) acc->add(0, 0.01, 9.75, 0.1);
+    a.merge(b);
+    std::vector<float> x, y;
+    all.finish(x);
+    a.finish(y);
+    EXPECT_EQ(x, y);
+}
+
 TEST(RangeBinner, APartialTapTakesTheRangeOfItsOwnPart) {
     // Range grows 1 m per row; the tap is the upper half of the pixel, so it
     // covers 10.0–10.5 m (the pixel as a whole covers 9.5–10.5 m).
@@ -138,9 +163,14 @@ TEST(RangeBinner, ExtremeIntervalsStayFiniteAndConserveEnergy) {
     // Straddling two bins by a hair.
     const auto two = spread(w, {{20.1 - 1e-5, 20.1 + 1e-5}});
     EXPECT_NEAR(two[200] + two[201], 1.0, 1e-5);
-    // Astronomically wide, or NaN: nothing undefined, nothing non-finite.
-    for (const auto& bins : {spread(w, {{-1e30, 1e30}}), spread(w, {{NAN, 20.0}}), spread(w, {{20.0, INFINITY}})})
+    // Astronomically wide, or NaN: nothing undefined, nothing non-finite, and
+    // no more energy than the part of the interval inside the window.
+    for (const auto& bins : {spread(w, {{-1e30, 1e30}}), spread(w, {{NAN, 20.0}}), spread(w, {{20.0, INFINITY}})}) {
         for (float v : bins) ASSERT_TRUE(std::isfinite(v) && v >= 0.0f);
+        EXPECT_LE(sum(bins), 1e-6);
+    }
+    EXPECT_THROW(sonar::BinAccumulator(1, w).add(0, 1, 2, 1e9), std::invalid_argument);
+    EXPECT_THROW(sonar::BinAccumulator(1, w).add(1, 1, 2, 1), std::out_of_range);
 }
 
 TEST(RangeBinner, SumsAreExactWhateverTheOrder) {

@@ -75,7 +75,9 @@ TEST(RunConfig, TheDemoConfigLoads) {
 }
 
 TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
-    EXPECT_EQ(yamlError("sonar: {bins: 0}\nscene: x.sdf\n"), "FILE: bins: must be within [1, 16384], got 0");
+    // Ranges are checked after the command line is merged in (by the CLI,
+    // which then names the file; see test_cli.py).
+    EXPECT_EQ(yamlError("sonar: {bins: 0}\nscene: x.sdf\n"), "bins: must be within [1, 16384], got 0");
     EXPECT_EQ(yamlError("sonar: {bins: many}\n").rfind("FILE: sonar.bins: expected a whole number", 0), 0u);
     EXPECT_EQ(yamlError("sonar: {colour: red}\n"), "FILE: sonar.colour: unknown key");
     EXPECT_EQ(yamlError("speed: 3\n").rfind("FILE: speed: unknown key", 0), 0u);
@@ -84,8 +86,7 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     EXPECT_EQ(yamlError("gl: vulkan\n").rfind("FILE: gl: unknown backend 'vulkan'", 0), 0u);
     EXPECT_EQ(yamlError("sonar: {type: sss}\n"), "FILE: sonar.type: only 'fls' is supported, got 'sss'");
     EXPECT_EQ(yamlError("sonar: {mount: {xyz: [1, 2]}}\n"), "FILE: sonar.mount.xyz: expected a list of 3 numbers");
-    // NaN poses pass YAML but not validation, which knows no file.
-    EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "vehicle_pose: must be finite (got NaN or infinity)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "FILE: vehicle_pose: must be finite (got NaN or infinity)");
     daemon::RunConfig c;
     try {
         daemon::loadConfigFile("/nonexistent/c.yaml", c);

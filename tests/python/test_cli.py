@@ -103,6 +103,8 @@ def test_the_egl_device_platform_renders_the_same_frame(sonarsimd, run, tmp_path
     assert "GL backend: egl-device" in p.stdout
     if "llvmpipe" in p.stdout:  # the same software rasteriser gives the same bytes
         assert np.load(device).tobytes() == np.load(surfaceless).tobytes()
+    else:  # another rasteriser: the same frame to rounding
+        np.testing.assert_allclose(np.load(device), np.load(surfaceless), rtol=1e-3, atol=1e-7)
 
 
 def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, run, tmp_path):
@@ -158,9 +160,32 @@ def test_a_broken_config_file_is_named(sonarsimd, run, tmp_path):
     cfg = tmp_path / "c.yaml"
     cfg.write_text("sonar: {bins: -3}\nscene: world.sdf\n")
     p = run(sonarsimd, "--once", "--config", cfg)
-    assert p.returncode == 2 and f"{cfg}: bins: must be within" in p.stderr
+    assert p.returncode == 2 and f"{cfg}: sonar.bins: must be within" in p.stderr
     p = run(sonarsimd, "--once", "--config", tmp_path / "none.yaml")
     assert p.returncode == 2 and f"config file not found: {tmp_path / 'none.yaml'}" in p.stderr
+
+
+def test_a_broken_shader_is_refused(sonarsimd, run, tmp_path):
+    shaders = tmp_path / "shaders"
+    shaders.mkdir()
+    (shaders / "gbuffer.vert").write_text("#version 130\nvoid main() { gl_Position = undefined_thing; }\n")
+    (shaders / "gbuffer.frag").write_text("#version 130\nout vec4 gbuffer;\nvoid main() { gbuffer = vec4(1); }\n")
+    p = run(sonarsimd, "--once", "--shader-dir", shaders, "--out", tmp_path / "x.npy")
+    assert p.returncode == 5
+    assert "the G-buffer shader program did not compile or link" in p.stderr
+    p = run(sonarsimd, "--once", "--shader-dir", tmp_path / "none", "--out", tmp_path / "x.npy")
+    assert p.returncode == 5 and f"shader not found: {tmp_path / 'none' / 'gbuffer.vert'}" in p.stderr
+
+
+def test_flags_override_a_bad_value_in_the_config_file(sonarsimd, run, tmp_path, world):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(f"scene: {world(WALL)}\nsonar: {{bins: 0}}\n")
+    p = run(sonarsimd, "--once", "--config", cfg)
+    assert p.returncode == 2 and f"{cfg}: sonar.bins: must be within" in p.stderr
+    assert run(sonarsimd, "--once", "--config", cfg, "--bins", 500, "--out", tmp_path / "x.npy").returncode == 0
+    cfg.write_text(f"scene: {world(WALL)}\nvehicle_pose: {{xyz: [0, .nan, 0]}}\n")
+    p = run(sonarsimd, "--once", "--config", cfg)
+    assert p.returncode == 2 and f"{cfg}: vehicle_pose: must be finite" in p.stderr
 
 
 def test_without_once_it_says_what_to_do(sonarsimd, run):

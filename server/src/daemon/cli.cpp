@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <map>
 #include <optional>
 
 #include "daemon/install_paths.hpp"
@@ -90,7 +91,22 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     if (shaderDir) c.shaderDir = *shaderDir;
     for (const auto& o : outputs) c.outputs.emplace_back(o);
     c.once = once;
-    validate(c);
+    try {
+        validate(c);
+    } catch (const sonar::ConfigError& e) {
+        // A bad value that no flag overrode came from the config file: say which.
+        const std::string field = std::string(e.what()).substr(0, std::string(e.what()).find(':'));
+        const std::map<std::string, bool> fromFlag{
+            {"fov_deg", bool(fov)},         {"aperture_deg", bool(aperture)}, {"beams", bool(beams)},
+            {"bins", bool(bins)},           {"min_range", bool(minRange)},    {"max_range", bool(maxRange)},
+            {"sound_speed", bool(soundSpeed)}, {"render_size", bool(renderSize)}};
+        const auto it = fromFlag.find(field);
+        if (it != fromFlag.end() && !it->second) {
+            const std::string file = config ? *config : demoConfigPath().string();
+            throw sonar::ConfigError(file + ": sonar." + e.what());
+        }
+        throw;
+    }
     return c;
 }
 

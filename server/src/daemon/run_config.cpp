@@ -45,6 +45,8 @@ Pose yamlPose(const YAML::Node& node, const std::string& key) {
         const auto k = kv.first.as<std::string>();
         if (k != "xyz" && k != "rpy_deg") throw ConfigError(key + "." + k + ": unknown key (expected xyz, rpy_deg)");
     }
+    for (double x : v)
+        if (!std::isfinite(x)) throw ConfigError(key + ": must be finite (got NaN or infinity)");
     return poseFromRpyDeg(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
@@ -106,7 +108,6 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
             else if (key == "sonar") readSonar(v, c);
             else throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonar)");
         }
-        sonar::validate(c.sonar);
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
     } catch (const YAML::Exception& e) {

@@ -25,9 +25,9 @@ struct RunConfig {
     Pose sonarPose() const { return vehiclePose * mountPose; }
 };
 
-// Reads a YAML config into `config` and validates its sonar; relative paths
-// in it are relative to the file. Throws sonar::ConfigError naming the file
-// and the key.
+// Reads a YAML config into `config`; relative paths in it are relative to
+// the file. Throws sonar::ConfigError naming the file and the key. Values
+// are range-checked by validate(), after the command line has had its say.
 void loadConfigFile(const std::filesystem::path& file, RunConfig& config);
 
 // "X,Y,Z,ROLL,PITCH,YAW" in metres and degrees (roll, pitch, yaw about the

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <stdexcept>
+
 #include "acoustics/backscatter.hpp"
 
 namespace sonarsim::sonar {
@@ -17,6 +19,9 @@ void BinAccumulator::merge(const BinAccumulator& other) {
 }
 
 void BinAccumulator::add(int beam, double lo, double hi, double energy) {
+    if (beam < 0 || beam >= beams_) throw std::out_of_range("BinAccumulator::add: beam out of range");
+    // A tap's energy is at most μ · 1 · 4π; more, or NaN, has no fixed-point value.
+    if (!(energy >= 0.0 && energy < 64.0)) throw std::invalid_argument("BinAccumulator::add: energy out of [0, 64)");
     const double scale = window_.bins / (window_.maxRange - window_.minRange);
     addBinUnits(beam, static_cast<float>((lo - window_.minRange) * scale),
                 static_cast<float>((hi - window_.minRange) * scale), static_cast<float>(energy));

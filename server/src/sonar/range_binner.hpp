@@ -53,7 +53,7 @@ public:
         const int last = static_cast<int>(std::min(x1, bins - 0.5f));
         // Every term is `energy` times a fraction of the interval, so none
         // exceeds `energy`, however narrow the interval.
-        const float share = energy / width;  // per bin wholly covered; used only when width > 1
+        const float share = energy / width;  // per bin unit; times a fraction ≤ width, or alone when width > 1
         if (first == last) {
             const std::int64_t e = units(share * (std::min(x1, first + 1.0f) - std::max(x0, float(first))));
             d[first] += e;
