@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "sonar/view_plan.hpp"
@@ -24,7 +25,12 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config)
             static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamWidth()));
     for (int k = 0; k < config_.bins; ++k)
         binRanges_.push_back(static_cast<float>(config_.minRange + (k + 0.5) * config_.binLength()));
-    const size_t threads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, views_.size());
+    // Each worker holds a whole accumulator, cleared and merged every ping:
+    // worth it while that is small next to the taps' work. Huge frames (over
+    // 4 Mi cells, 32 MB) bin on one thread, which also bounds their memory.
+    const size_t cells = static_cast<size_t>(config_.beams) * (config_.bins + 1);
+    const size_t threads =
+        cells > (size_t{4} << 20) ? 1 : std::clamp<size_t>(std::thread::hardware_concurrency(), 1, views_.size());
     workers_.assign(threads, BinAccumulator(config_.beams, {config_.minRange, config_.maxRange, config_.bins}));
 }
 
@@ -58,7 +64,13 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
         }
     };
     std::vector<std::thread> threads;
-    for (size_t w = 1; w < workers_.size(); ++w) threads.emplace_back(work, w);
+    for (size_t w = 1; w < workers_.size(); ++w) {
+        try {
+            threads.emplace_back(work, w);
+        } catch (const std::system_error&) {
+            work(w);  // no thread to be had: do its share here
+        }
+    }
     work(0);
     for (auto& t : threads) t.join();
     for (size_t w = 1; w < workers_.size(); ++w) workers_[0].merge(workers_[w]);

@@ -20,8 +20,8 @@ public:
     const std::vector<render::ViewSpec>& views() const { return views_; }
 
     // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Views are
-    // binned in parallel, up to one thread per core; integer sums make the
-    // frame independent of how the work was shared.
+    // binned in parallel, up to one thread per core (one for huge frames);
+    // integer sums make the frame independent of how the work was shared.
     SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
                          std::uint64_t pingNumber, double timestamp, BinningStats* stats = nullptr);
 
