@@ -5,7 +5,10 @@
 // rough seabed mesh, the size of the scene Stonefish was timed on. Then error
 // against run time: the demo sonar over a flat seabed, whose returns are
 // known in closed form, rendered at 1/4 to 2× the automatic resolution.
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
 #include <osg/Notify>
@@ -55,6 +58,30 @@ std::string cpuModel() {
 std::string shownPath(const fs::path& p) {
     const fs::path rel = fs::absolute(p).lexically_relative(fs::current_path());
     return !rel.empty() && *rel.begin() != ".." ? rel.string() : p.string();
+}
+
+// Peak RSS of `sonarsimd --once` on the demo, run beside this executable;
+// -1 when it cannot be run.
+double daemonPeakRssMb() {
+    const fs::path daemon = fs::read_symlink("/proc/self/exe").parent_path() / "sonarsimd";
+    const fs::path out = fs::temp_directory_path() / "sonarsim-bench-daemon.npy";
+    const std::string outArg = out.string();
+    const char* argv[] = {daemon.c_str(), "--once", "--out", outArg.c_str(), nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, daemon.c_str(), &actions, nullptr, const_cast<char* const*>(argv), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawned != 0) return -1;
+    int status = 0;
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
+    fs::remove(out);
+    fs::path meta = out;
+    meta += ".json";
+    fs::remove(meta);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? ru.ru_maxrss / 1024.0 : -1;
 }
 
 double peakRssMb() {
@@ -250,6 +277,9 @@ int main(int argc, char** argv) {
     osg::setNotifyLevel(osg::WARN);  // as sonarsimd does
 
     try {
+        // First, while this process is small: a spawned child's peak RSS
+        // starts from its parent's until it execs.
+        const double daemonRss = daemonPeakRssMb();
         daemon::RunConfig rc;
         rc.shaderDir = daemon::defaultShaderDir();
         daemon::loadConfigFile(config, rc);
@@ -276,13 +306,15 @@ int main(int argc, char** argv) {
             {"frames", frames},
             {"warmup", warmup},
             {"peak_rss_mb", peakRssMb()},
+            {"daemon_peak_rss_mb", daemonRss},
         };
         std::ostringstream md;
         md << "# FLS benchmark\n\n- date: " << date << "\n- machine: " << cpuModel() << ", "
            << std::thread::hardware_concurrency() << " cores\n- GL: " << info.backend << ", " << info.renderer << " ("
            << info.version << ")\n- sonar: " << rad2deg(s.fovHorizontal) << "° × " << rad2deg(s.apertureVertical)
            << "°, " << s.beams << " beams × " << s.bins << " bins, " << s.maxRange << " m\n- frames: " << frames
-           << " per scene, after " << warmup << " warm-up\n- peak RSS of the process: " << peakRssMb() << " MB\n";
+           << " per scene, after " << warmup << " warm-up\n- peak RSS: " << daemonRss
+           << " MB for `sonarsimd --once` on the demo, " << peakRssMb() << " MB for this benchmark process\n";
         for (const auto& r : results) {
             nlohmann::json stages;
             md << "\n## " << r.name << " (" << r.triangles << " triangles; views " << r.views << ")\n\n"
