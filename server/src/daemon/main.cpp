@@ -22,10 +22,10 @@ namespace {
 
 // EGL and OSMesa cannot share a process, so the last resort of --gl auto is
 // the OSMesa build of this same program, found beside this executable.
-[[noreturn]] void execOSMesaBuild(char** argv) {
+[[noreturn]] void execOSMesaBuild(char** argv, const std::string& why) {
     const fs::path self = fs::read_symlink("/proc/self/exe");
     const fs::path osmesa = self.parent_path() / "sonarsimd-osmesa";
-    std::cerr << "sonarsimd: no EGL context; running " << osmesa << "\n";
+    std::cerr << "sonarsimd: no EGL context (" << why << "); running " << osmesa << "\n";
     execv(osmesa.c_str(), argv);
     throw gl::ContextError("no EGL context, and " + osmesa.string() + " could not be run");
 }
@@ -68,8 +68,8 @@ int run(int argc, char** argv) {
     std::unique_ptr<gl::HeadlessContext> context;
     try {
         context = gl::createContext(config.backend);
-    } catch (const gl::ContextError&) {
-        if (config.backend == gl::Backend::Auto && !gl::isOSMesaBuild()) execOSMesaBuild(argv);
+    } catch (const gl::ContextError& e) {
+        if (config.backend == gl::Backend::Auto && !gl::isOSMesaBuild()) execOSMesaBuild(argv, e.what());
         throw;
     }
     const auto& info = context->info();
