@@ -1,8 +1,10 @@
 """sonarsimd as a user runs it: one frame out, every flag, every bad input."""
 
 import json
+import os
 import re
 import struct
+import subprocess
 
 import numpy as np
 import pytest
@@ -105,6 +107,18 @@ def test_the_egl_device_platform_renders_the_same_frame(sonarsimd, run, tmp_path
         assert np.load(device).tobytes() == np.load(surfaceless).tobytes()
     else:  # another rasteriser: the same frame to rounding
         np.testing.assert_allclose(np.load(device), np.load(surfaceless), rtol=1e-3, atol=1e-7)
+
+
+def test_auto_falls_back_to_the_osmesa_build_when_egl_fails(sonarsimd, tmp_path):
+    # GLVND with no EGL vendor: every EGL platform fails, as on a machine
+    # without libEGL_mesa; --gl auto then runs sonarsimd-osmesa.
+    env = dict(os.environ, __EGL_VENDOR_LIBRARY_FILENAMES=str(tmp_path / "no-vendor.json"))
+    out = tmp_path / "f.npy"
+    p = subprocess.run([str(sonarsimd), "--once", "--out", str(out)], capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "no EGL context (egl-surfaceless:" in p.stderr
+    assert "GL backend: osmesa" in p.stdout
+    assert read_frame(out).data.max() > 0
 
 
 def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, run, tmp_path):
