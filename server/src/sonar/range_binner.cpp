@@ -36,7 +36,7 @@ void BinAccumulator::finish(std::vector<float>& out) const {
         std::int64_t running = 0;
         for (int k = 0; k < bins; ++k) {
             running += d[k];
-            o[k] = static_cast<float>(static_cast<double>(running) / kUnitsPerEnergy);
+            o[k] = static_cast<float>(static_cast<double>(running) * (1.0 / kUnitsPerEnergy));  // exact: a power of two
         }
     }
 }
