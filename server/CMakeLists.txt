@@ -62,7 +62,6 @@ target_link_libraries(sonarsim_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} ${OPENTHREADS_LIBRARIES}
   sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
-set_target_properties(sonarsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(sonarsim_egl STATIC src/gl/egl_context.cpp)
 target_link_libraries(sonarsim_egl PUBLIC sonarsim_core OpenGL::EGL OpenGL::OpenGL)

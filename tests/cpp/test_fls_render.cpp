@@ -2,6 +2,7 @@
 // against geometry worked out by hand.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -265,9 +266,11 @@ TEST(FlsRender, FrameCarriesItsGeometryAndMetadata) {
     EXPECT_EQ(r.frame.sonarPose, pose);
 }
 
-TEST(FlsRender, TheContextIsACompatibilityProfileOnARealRenderer) {
+TEST(FlsRender, TheContextReportsARealRendererAndVersion) {
+    // Creation refuses a core profile and a null GL_VERSION; what is left
+    // must name the renderer and start with a version number.
     const auto& info = context().info();
-    EXPECT_FALSE(info.version.empty());
-    EXPECT_FALSE(info.coreProfile) << info.version;
     EXPECT_FALSE(info.renderer.empty());
+    ASSERT_FALSE(info.version.empty());
+    EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(info.version[0]))) << info.version;
 }

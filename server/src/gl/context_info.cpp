@@ -42,8 +42,7 @@ void HeadlessContext::queryInfo(const std::string& backend) {
         throw ContextError(backend + ": GL_VERSION is null; GL entry points do not reach this context");
     GLint profile = 0;
     glGetIntegerv(kContextProfileMask, &profile);
-    info_.coreProfile = (profile & kCoreProfileBit) != 0;
-    if (info_.coreProfile)
+    if (profile & kCoreProfileBit)
         throw ContextError(backend + ": got a core-profile context (" + info_.version +
                            "); Debian's OSG needs a compatibility profile");
 }

@@ -21,7 +21,6 @@ struct ContextInfo {
     std::string vendor;
     std::string renderer;
     std::string version;
-    bool coreProfile = false;  // GL_CONTEXT_PROFILE_MASK; never true once created
 };
 
 class ContextError : public std::runtime_error {

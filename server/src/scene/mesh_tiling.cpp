@@ -20,7 +20,7 @@ struct TriangleCollector {
     void operator()(unsigned a, unsigned b, unsigned c) { out->push_back({a, b, c}); }
 };
 
-std::vector<osg::ref_ptr<osg::Geometry>> tile(const osg::Geometry& geometry, unsigned maxTriangles) {
+std::vector<osg::ref_ptr<osg::Geometry>> tile(osg::Geometry& geometry, unsigned maxTriangles) {
     const auto* vertices = dynamic_cast<const osg::Vec3Array*>(geometry.getVertexArray());
     if (!vertices) return {};
     std::vector<std::array<unsigned, 3>> triangles;
@@ -73,7 +73,7 @@ std::vector<osg::ref_ptr<osg::Geometry>> tile(const osg::Geometry& geometry, uns
         g->setVertexArray(v);
         if (!n->empty()) g->setNormalArray(n);
         g->addPrimitiveSet(indices);
-        g->setStateSet(const_cast<osg::StateSet*>(geometry.getStateSet()));
+        g->setStateSet(geometry.getStateSet());
         tiles.push_back(g);
     }
     return tiles;
@@ -84,7 +84,7 @@ public:
     explicit Tiler(unsigned maxTriangles) : osg::NodeVisitor(TRAVERSE_ALL_CHILDREN), max_(maxTriangles) {}
     void apply(osg::Geode& geode) override {
         for (unsigned i = geode.getNumDrawables(); i-- > 0;) {
-            const osg::Geometry* g = geode.getDrawable(i)->asGeometry();
+            osg::Geometry* g = geode.getDrawable(i)->asGeometry();
             if (!g) continue;
             auto tiles = tile(*g, max_);
             if (tiles.empty()) continue;

@@ -31,9 +31,9 @@ void validate(const FlsConfig& c) {
     if (c.renderSize) {
         const auto& s = *c.renderSize;
         if (s.width < 1 || s.width > FlsLimits::kMaxRenderSize)
-            fail("render_size", "width must be within [1, 8192] px", s.width);
+            fail("render_size", "width must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.width);
         if (s.height < 1 || s.height > FlsLimits::kMaxRenderSize)
-            fail("render_size", "height must be within [1, 8192] px", s.height);
+            fail("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.height);
     }
 }
 
