@@ -2,9 +2,11 @@
 #
 #   make deps   install missing Debian packages and the Python virtualenv
 #   make build  deps, then configure and build the C++ daemon and tests
-#   make run    build, then render the demo scene once and write its image
+#   make run    build, start the daemon on the demo scene and view its sonar:
+#               a window with a display, else out/demo_fls.png
 #   make test   build, then run every C++ (ctest) and Python (pytest) test
-#   make bench  build, then time the demo frame; results in reports/bench/
+#   make bench  build, then time the demo frame and the TCP path; results
+#               in reports/bench/
 
 BUILD   ?= build
 VENV    ?= .venv
@@ -36,14 +38,21 @@ $(VENV)/.installed: clients/python/pyproject.toml | apt-deps
 
 deps: apt-deps $(VENV)/.installed
 
-$(BUILD)/build.ninja: server/CMakeLists.txt | apt-deps
-	cmake -S server -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
+$(BUILD)/build.ninja: CMakeLists.txt | apt-deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release
 
 build: deps $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
+PORT    ?= 4750
+VIEW    := $(if $(or $(DISPLAY),$(WAYLAND_DISPLAY)),,--out $(OUT)/demo_fls.png)
+
+# The daemon in the background for as long as the viewer runs.
 run: build
-	$(BUILD)/sonarsimd --once --out $(OUT)/demo_fls.png --out $(OUT)/demo_fls.npy
+	@mkdir -p $(OUT)
+	@$(BUILD)/sonarsimd --listen tcp://127.0.0.1:$(PORT) & daemon=$$!; \
+	trap 'kill $$daemon 2>/dev/null; wait $$daemon' EXIT INT TERM; \
+	$(VENV)/bin/sonarsim --wait 60 view tcp://127.0.0.1:$(PORT) $(VIEW)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -51,6 +60,7 @@ test: build
 
 bench: build
 	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench
+	$(BUILD)/sonarsim-bench-tcp --pings 200 --out reports/bench
 
 clean:
 	rm -rf $(BUILD) $(OUT)

@@ -8,8 +8,11 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-RUN cmake -S server -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
+RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && cmake --build /build \
  && cmake --install /build --prefix /usr/local
+EXPOSE 4750
 ENTRYPOINT ["sonarsimd"]
-CMD ["--once", "--out", "/out/demo_fls.png", "--out", "/out/demo_fls.npy"]
+# Inside a container the loopback is the container's own: serve on all of
+# its interfaces, which the host maps as it chooses.
+CMD ["--listen", "tcp://0.0.0.0:4750", "--allow-remote"]

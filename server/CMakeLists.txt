@@ -1,17 +1,7 @@
-cmake_minimum_required(VERSION 3.22)
-project(sonarsim VERSION 0.1.0 LANGUAGES CXX)
-
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
-
+# sonarsimd: renderer, sonar model, daemon.
 find_package(PkgConfig REQUIRED)
 find_package(OpenSceneGraph REQUIRED COMPONENTS osgViewer osgDB osgUtil)
 find_package(OpenThreads REQUIRED)
-find_package(Threads REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(sdformat12 REQUIRED)
@@ -25,9 +15,7 @@ endforeach()
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(GTest REQUIRED)
-
-get_filename_component(SONARSIM_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only
 
 # Everything but the GL context. It calls GL functions, but links no GL
 # library: each executable brings its own (libOpenGL for EGL, or libOSMesa,
@@ -54,13 +42,21 @@ add_library(sonarsim_core STATIC
   src/daemon/run_config.cpp
   src/daemon/cli.cpp
   src/daemon/fls_pipeline.cpp
+  src/daemon/render_thread.cpp
+  src/daemon/session.cpp
+  src/daemon/server.cpp
+  src/heads/native/native_codec.cpp
+  src/io/endpoint.cpp
+  src/io/listeners.cpp
 )
-target_include_directories(sonarsim_core PUBLIC src ${OPENSCENEGRAPH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIR})
+target_include_directories(sonarsim_core PUBLIC src ${OPENSCENEGRAPH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
+target_compile_definitions(sonarsim_core PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)
 target_compile_definitions(sonarsim_core PUBLIC
   SONARSIM_SOURCE_DIR="${SONARSIM_ROOT}" SONARSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sonarsim_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} ${OPENTHREADS_LIBRARIES}
-  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  sonarsim_protocol)
 target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
 
 add_library(sonarsim_egl STATIC src/gl/egl_context.cpp)
@@ -79,14 +75,9 @@ set_target_properties(sonarsimd-osmesa PROPERTIES ENABLE_EXPORTS ON)
 add_executable(sonarsim-bench bench/bench_fls.cpp)
 target_link_libraries(sonarsim-bench PRIVATE sonarsim_egl)
 
+add_executable(sonarsim-bench-tcp bench/bench_tcp.cpp)
+target_link_libraries(sonarsim-bench-tcp PRIVATE sonarsim_client CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 install(TARGETS sonarsimd sonarsimd-osmesa RUNTIME DESTINATION bin)
 install(DIRECTORY ${SONARSIM_ROOT}/shaders/ DESTINATION share/sonarsim/shaders)
 install(DIRECTORY ${SONARSIM_ROOT}/scenes/ DESTINATION share/sonarsim/scenes)
-
-enable_testing()
-file(GLOB SONARSIM_CPP_TESTS CONFIGURE_DEPENDS ${SONARSIM_ROOT}/tests/cpp/*.cpp)
-add_executable(sonarsim_tests ${SONARSIM_CPP_TESTS})
-target_link_libraries(sonarsim_tests PRIVATE sonarsim_egl GTest::gtest GTest::gtest_main)
-include(GoogleTest)
-gtest_discover_tests(sonarsim_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "SONARSIM_TEST_DATA=${SONARSIM_ROOT}/tests/data")

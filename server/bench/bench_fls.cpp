@@ -24,6 +24,7 @@
 #include <numeric>
 #include <thread>
 
+#include "bench_support.hpp"
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
@@ -31,27 +32,13 @@
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
+using bench::summarise;
+using bench::Summary;
+using bench::cpuModel;
 
 namespace {
 
 const char* const kStages[] = {"render", "readback", "binning", "end_to_end"};
-
-struct Summary {
-    double median, p95, mean;
-};
-
-Summary summarise(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    auto rank = [&](double q) { return v[static_cast<size_t>(std::ceil(q * v.size())) - 1]; };
-    return {rank(0.5), rank(0.95), std::accumulate(v.begin(), v.end(), 0.0) / v.size()};
-}
-
-std::string cpuModel() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 // A path as the report should show it: relative to where `make bench` runs
 // when it lies below, so that reports name no machine's folders.
@@ -125,14 +112,14 @@ struct Result {
 Result timeScene(const std::string& name, const fs::path& scenePath, const daemon::RunConfig& rc,
                  gl::HeadlessContext& context, int frames, int warmup) {
     const scene::Scene world = scene::loadSdfWorld(scenePath, scene::ResourceResolver(rc.resourcePaths));
-    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, rc.sonar);
+    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, rc.sonars[0].fls);
     std::vector<double> samples[4];
     for (int i = -warmup; i < frames; ++i) {
         // The vehicle turns 0.5° per frame so that each frame sees a new view.
         Pose vehicle = rc.vehiclePose;
         vehicle.Rot() = vehicle.Rot() * Quat(0, 0, deg2rad(0.5 * i));
         daemon::StageTimings t;
-        pipeline.ping(vehicle * rc.mountPose, 0.1 * i, &t);
+        pipeline.ping(vehicle * rc.sonars[0].mount, 0.1 * i, &t);
         if (i < 0) continue;
         samples[0].push_back(t.renderMs);
         samples[1].push_back(t.readbackMs);
@@ -181,7 +168,7 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
         scene::ResourceResolver());
     std::vector<std::pair<double, scene::Scene>> walls;
     for (int k = 0; k < 8; ++k) {
-        const double edge = deg2rad(15) + k * rc.sonar.beamWidth() / 8;
+        const double edge = deg2rad(15) + k * rc.sonars[0].fls.beamWidth() / 8;
         const double yEdge = -20 * std::tan(edge), width = 300 - yEdge;
         char pose[64], size[64];
         std::snprintf(pose, sizeof pose, "20.5 %.9f 5 0 0 0", yEdge + width / 2);
@@ -194,10 +181,10 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
     const double h = 5.0, tau = deg2rad(20.0);
     const Pose pose(0, 0, h, 0, tau, 0);
     const Pose level(0, 0, h, 0, 0, 0);  // looks at the wall, which fills its aperture
-    const auto base = sonar::ForwardLookingSonar(rc.sonar).views().front();
+    const auto base = sonar::ForwardLookingSonar(rc.sonars[0].fls).views().front();
     std::vector<Accuracy> out;
     for (double scale : {0.25, 0.5, 1.0, 2.0}) {
-        sonar::FlsConfig c = rc.sonar;
+        sonar::FlsConfig c = rc.sonars[0].fls;
         c.renderSize = sonar::RenderSize{std::max(1, int(std::lround(base.width * scale))),
                                          std::max(1, int(std::lround(base.height * scale)))};
         daemon::FlsPipeline pipeline(context, bed, rc.shaderDir, c);
@@ -293,7 +280,7 @@ int main(int argc, char** argv) {
         const std::vector<Accuracy> sweep = accuracySweep(rc, *context, std::max(20, frames / 4));
 
         const auto& info = context->info();
-        const auto& s = rc.sonar;
+        const auto& s = rc.sonars[0].fls;
         char date[32];
         const std::time_t now = std::time(nullptr);
         std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

@@ -53,6 +53,10 @@ TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
         {[](auto& c) { c.apertureVertical = 0; }, "aperture_deg:"},
         {[](auto& c) { c.soundSpeed = 340; }, "sound_speed:"},
         {[](auto& c) { c.renderSize = sonar::RenderSize{0, 10}; }, "render_size:"},
+        {[](auto& c) { c.frequency = 0; }, "frequency: must be within [1e3, 1e7] Hz, got 0"},
+        {[](auto& c) { c.gainDb = NAN; }, "gain_db: must be within [-200, 200] dB"},
+        {[](auto& c) { c.maxPingRate = 0; }, "max_ping_rate: must be within (0, 1000] Hz, got 0"},
+        {[](auto& c) { c.dbMax = c.dbMin; }, "db_max: must be finite and above db_min"},
     };
     for (const auto& [breakIt, message] : cases) {
         sonar::FlsConfig c;
@@ -65,9 +69,12 @@ TEST(RunConfig, TheDemoConfigLoads) {
     daemon::RunConfig c;
     daemon::loadConfigFile(daemon::demoConfigPath(), c);
     EXPECT_NO_THROW(daemon::validate(c));
-    EXPECT_EQ(c.sonar.beams, 256);
-    EXPECT_EQ(c.sonar.bins, 500);
-    EXPECT_NEAR(c.sonar.fovHorizontal, deg2rad(120), 1e-12);
+    ASSERT_EQ(c.sonars.size(), 1u);
+    EXPECT_EQ(c.sonars[0].name, "fls");
+    EXPECT_EQ(c.sonars[0].fls.beams, 256);
+    EXPECT_EQ(c.sonars[0].fls.bins, 500);
+    EXPECT_NEAR(c.sonars[0].fls.fovHorizontal, deg2rad(120), 1e-12);
+    EXPECT_EQ(c.listen, std::vector<std::string>{"tcp://127.0.0.1:4750"});
     EXPECT_TRUE(std::filesystem::is_regular_file(c.scene));
     // Tilted 20° down: the sonar's forward axis points 20° below horizontal.
     const Vec3 forward = c.sonarPose().Rot().RotateVector(Vec3::UnitX);
@@ -77,15 +84,27 @@ TEST(RunConfig, TheDemoConfigLoads) {
 TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     // Ranges are checked after the command line is merged in (by the CLI,
     // which then names the file; see test_cli.py).
-    EXPECT_EQ(yamlError("sonar: {bins: 0}\nscene: x.sdf\n"), "bins: must be within [1, 16384], got 0");
-    EXPECT_EQ(yamlError("sonar: {bins: many}\n").rfind("FILE: sonar.bins: expected a whole number", 0), 0u);
-    EXPECT_EQ(yamlError("sonar: {colour: red}\n"), "FILE: sonar.colour: unknown key");
+    EXPECT_EQ(yamlError("sonars: [{bins: 0}]\nscene: x.sdf\n"), "sonars[0].bins: must be within [1, 16384], got 0");
+    EXPECT_EQ(yamlError("sonars: [{}, {bins: many}]\n").rfind("FILE: sonars[1].bins: expected a whole number", 0), 0u);
+    EXPECT_EQ(yamlError("sonars: [{colour: red}]\n"), "FILE: sonars[0].colour: unknown key");
+    EXPECT_EQ(yamlError("sonars: {bins: 3}\n"), "FILE: sonars: expected a list of one or more sonars");
     EXPECT_EQ(yamlError("speed: 3\n").rfind("FILE: speed: unknown key", 0), 0u);
-    EXPECT_EQ(yamlError("sonar: [1, 2\n").rfind("FILE: invalid YAML", 0), 0u);
+    EXPECT_EQ(yamlError("sonars: [1, 2\n").rfind("FILE: invalid YAML", 0), 0u);
     EXPECT_EQ(yamlError("scene: [a, b]\n").rfind("FILE: scene: expected a string", 0), 0u);
     EXPECT_EQ(yamlError("gl: vulkan\n").rfind("FILE: gl: unknown backend 'vulkan'", 0), 0u);
-    EXPECT_EQ(yamlError("sonar: {type: sss}\n"), "FILE: sonar.type: only 'fls' is supported, got 'sss'");
-    EXPECT_EQ(yamlError("sonar: {mount: {xyz: [1, 2]}}\n"), "FILE: sonar.mount.xyz: expected a list of 3 numbers");
+    EXPECT_EQ(yamlError("sonars: [{type: sss}]\n"), "FILE: sonars[0].type: only 'fls' is supported, got 'sss'");
+    EXPECT_EQ(yamlError("sonars: [{mount: {xyz: [1, 2]}}]\n"), "FILE: sonars[0].mount.xyz: expected a list of 3 numbers");
+    EXPECT_EQ(yamlError("sonars: [{dtype: f64}]\n"), "FILE: sonars[0].dtype: expected f32, u16 or u8, got 'f64'");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{name: a}, {name: a}]\n"),
+              "sonars[1].name: 'a' is already the name of sonars[0]");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://0.0.0.0:4750\n"),
+              "listen: tcp://0.0.0.0:4750 is reachable beyond this machine; pass --allow-remote (or "
+              "allow_remote: true) to serve it");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://0.0.0.0:4750\nallow_remote: true\n"), "");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: udp://1.2.3.4:5\n"),
+              "listen: 'udp://1.2.3.4:5': unknown scheme 'udp' (expected tcp, serial or pty)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://127.0.0.1:99999\n"),
+              "listen: 'tcp://127.0.0.1:99999': port '99999' is not a number within [0, 65535]");
     EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "FILE: vehicle_pose: must be finite (got NaN or infinity)");
     daemon::RunConfig c;
     try {

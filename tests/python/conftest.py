@@ -2,6 +2,7 @@
 
 import os
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -46,3 +47,87 @@ def world(tmp_path):
         return path
 
     return _world
+
+
+@pytest.fixture
+def daemon(sonarsimd, tmp_path):
+    """A factory that starts sonarsimd on a free loopback TCP port and returns its URL.
+
+        url = daemon()                      # the built-in demo scene
+        url = daemon("--config", path)      # extra sonarsimd arguments
+        url = daemon("--beams", 64, timeout=120)
+
+    Each call runs ``sonarsimd --listen tcp://127.0.0.1:0 ARGS...``, waits up to
+    `timeout` seconds (default 60) for its ``listening on tcp://...`` line and
+    returns that URL (``tcp://127.0.0.1:PORT``). If it exits or times out first,
+    the test fails with its output. ``daemon.processes`` lists the Popen objects,
+    ``daemon.output(i)`` the stdout+stderr of the i-th so far. After the test each
+    process still running gets SIGTERM and, if it has not exited 10 s later, SIGKILL.
+    """
+    import queue
+    import signal
+    import threading
+
+    class _Daemons:
+        def __init__(self):
+            self.processes = []
+            self._logs = []
+
+        def output(self, i=-1):
+            out, err = self._logs[i]
+            return out.read_text(errors="replace") + err.read_text(errors="replace")
+
+        def __call__(self, *args, timeout=60):
+            log = tmp_path / f"sonarsimd-{len(self.processes)}.out"
+            err = log.with_suffix(".err")
+            log.write_text("")
+            self._logs.append((log, err))
+            with open(err, "w") as err_file:
+                proc = subprocess.Popen([str(sonarsimd), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
+                                        stdout=subprocess.PIPE, stderr=err_file, text=True, bufsize=1)
+            self.processes.append(proc)
+            lines = queue.Queue()
+
+            def pump():  # keeps reading stdout so the daemon never blocks on a full pipe
+                with open(log, "a") as out:
+                    for line in proc.stdout:
+                        out.write(line)
+                        out.flush()
+                        lines.put(line)
+                lines.put(None)
+
+            threading.Thread(target=pump, daemon=True).start()
+            deadline = time.monotonic() + timeout
+            while True:
+                try:
+                    line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
+                except queue.Empty:
+                    proc.kill()
+                    proc.wait()
+                    pytest.fail(f"sonarsimd printed no 'listening on' line within {timeout} s:\n" + self.output())
+                if line is None:  # its stdout closed: it has exited
+                    try:
+                        proc.wait(timeout=10)
+                    except subprocess.TimeoutExpired:
+                        proc.kill()
+                        proc.wait()
+                    pytest.fail(f"sonarsimd exited with {proc.returncode} before listening:\n" + self.output())
+                if "listening on " in line:
+                    return line.split("listening on ", 1)[1].strip()
+
+        def stop_all(self):
+            for proc in self.processes:
+                if proc.poll() is None:
+                    proc.send_signal(signal.SIGTERM)
+            for proc in self.processes:
+                try:
+                    proc.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.wait()
+
+    daemons = _Daemons()
+    try:
+        yield daemons
+    finally:
+        daemons.stop_all()

@@ -34,8 +34,8 @@ def test_demo_writes_npy_metadata_and_fan_image(sonarsimd, run, tmp_path):
     assert frame.data.shape == (256, 500) and frame.data.dtype == np.float32
     assert np.isfinite(frame.data).all() and frame.data.max() > 0
     width = np.radians(120) / 256
-    assert frame.beam_azimuths == pytest.approx(-np.radians(60) + (np.arange(256) + 0.5) * width, abs=1e-6)
-    assert frame.bin_ranges == pytest.approx(0.5 + (np.arange(500) + 0.5) * 49.5 / 500, abs=1e-5)
+    assert frame.azimuths == pytest.approx(-np.radians(60) + (np.arange(256) + 0.5) * width, abs=1e-6)
+    assert frame.ranges == pytest.approx(0.5 + (np.arange(500) + 0.5) * 49.5 / 500, abs=1e-5)
     assert frame.sound_speed == 1500
     # The demo sonar sits on the vehicle 5 m up, 0.8 m forward, 0.2 m higher.
     assert frame.position == pytest.approx((0.8, 0, 5.2))
@@ -131,12 +131,13 @@ def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, r
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--bins", "0"], "bins: must be within [1, 16384], got 0"),
-        (["--min-range", "-1"], "min_range: must be a finite range >= 0 m, got -1"),
-        (["--max-range", "-5"], "max_range: must be greater than min_range"),
-        (["--beams", "5000"], "beams: must be within [1, 2048], got 5000"),
-        (["--fov-deg", "nan"], "fov_deg:"),
-        (["--pose", "0,0,nan,0,0,0"], "vehicle_pose: must be finite"),
+        (["--bins", "0"], "invalid configuration: --bins: must be within [1, 16384], got 0"),
+        (["--min-range", "-1"], "--min-range: must be a finite range >= 0 m, got -1"),
+        (["--max-range", "-5"], "--max-range: must be greater than min_range"),
+        (["--beams", "5000"], "--beams: must be within [1, 2048], got 5000"),
+        (["--fov-deg", "nan"], "--fov-deg: must be within [0.1, 360] degrees"),
+        (["--pose", "0,0,nan,0,0,0"], "--pose: must be finite"),
+        (["--listen", "tcp://127.0.0.1"], "--listen: 'tcp://127.0.0.1': no port (tcp://HOST:PORT)"),
         (["--pose", "1,2"], "--pose: expected X,Y,Z,ROLL,PITCH,YAW"),
         (["--render-size", "big"], "render_size: expected WIDTHxHEIGHT"),
         (["--gl", "vulkan"], "unknown backend 'vulkan'"),
@@ -172,9 +173,9 @@ def test_a_missing_mesh_is_named(sonarsimd, run, world):
 
 def test_a_broken_config_file_is_named(sonarsimd, run, tmp_path):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text("sonar: {bins: -3}\nscene: world.sdf\n")
+    cfg.write_text("sonars: [{bins: -3}]\nscene: world.sdf\n")
     p = run(sonarsimd, "--once", "--config", cfg)
-    assert p.returncode == 2 and f"{cfg}: sonar.bins: must be within" in p.stderr
+    assert p.returncode == 2 and f"{cfg}: sonars[0].bins: must be within" in p.stderr
     p = run(sonarsimd, "--once", "--config", tmp_path / "none.yaml")
     assert p.returncode == 2 and f"config file not found: {tmp_path / 'none.yaml'}" in p.stderr
 
@@ -193,15 +194,15 @@ def test_a_broken_shader_is_refused(sonarsimd, run, tmp_path):
 
 def test_flags_override_a_bad_value_in_the_config_file(sonarsimd, run, tmp_path, world):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(f"scene: {world(WALL)}\nsonar: {{bins: 0}}\n")
+    cfg.write_text(f"scene: {world(WALL)}\nsonars: [{{bins: 0}}]\n")
     p = run(sonarsimd, "--once", "--config", cfg)
-    assert p.returncode == 2 and f"{cfg}: sonar.bins: must be within" in p.stderr
+    assert p.returncode == 2 and f"{cfg}: sonars[0].bins: must be within" in p.stderr
     assert run(sonarsimd, "--once", "--config", cfg, "--bins", 500, "--out", tmp_path / "x.npy").returncode == 0
     cfg.write_text(f"scene: {world(WALL)}\nvehicle_pose: {{xyz: [0, .nan, 0]}}\n")
     p = run(sonarsimd, "--once", "--config", cfg)
     assert p.returncode == 2 and f"{cfg}: vehicle_pose: must be finite" in p.stderr
 
 
-def test_without_once_it_says_what_to_do(sonarsimd, run):
-    p = run(sonarsimd)
-    assert p.returncode == 2 and "--once" in p.stderr
+def test_help_names_the_default_address(sonarsimd, run):
+    p = run(sonarsimd, "--help")
+    assert p.returncode == 0 and "default tcp://127.0.0.1:4750" in p.stdout

@@ -1,5 +1,12 @@
-"""Thin Python client for sonarsim: read the frames the daemon writes."""
+"""Thin Python client for sonarsim, the headless sonar simulator.
 
-from sonarsim.frame_file import Frame, read_frame
+``Client`` speaks the native protocol (protocol/README.md) over TCP or a
+serial line; ``read_frame`` reads the files ``sonarsimd --once`` writes.
+"""
 
-__all__ = ["Frame", "read_frame"]
+from sonarsim.client import Client, ServerError, decode_frame, pose3
+from sonarsim.frame import Frame
+from sonarsim.frame_file import read_frame
+from sonarsim.wire import ProtocolError
+
+__all__ = ["Client", "Frame", "ProtocolError", "ServerError", "decode_frame", "pose3", "read_frame"]

@@ -7,33 +7,11 @@ holds the metadata in SI units (see protocol/README.md).
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class Frame:
-    data: np.ndarray            # (beams, bins) float32
-    beam_azimuths: np.ndarray   # rad, positive to starboard
-    bin_ranges: np.ndarray      # m, bin centres
-    ping_number: int
-    timestamp: float            # s
-    sound_speed: float          # m/s
-    beam_width: float           # rad
-    aperture: float             # rad
-    bin_length: float           # m
-    position: tuple             # sonar in the world (ENU), m
-    orientation_wxyz: tuple     # sonar (FLU) in the world
-
-    @property
-    def beams(self) -> int:
-        return self.data.shape[0]
-
-    @property
-    def bins(self) -> int:
-        return self.data.shape[1]
+from sonarsim.frame import Frame
 
 
 def read_frame(path: str | Path) -> Frame:
@@ -46,11 +24,12 @@ def read_frame(path: str | Path) -> Frame:
     pose = meta["sonar_pose"]
     return Frame(
         data=data,
-        beam_azimuths=np.asarray(meta["beam_azimuths"], dtype=np.float64),
-        bin_ranges=np.asarray(meta["bin_ranges"], dtype=np.float64),
+        azimuths=np.asarray(meta["beam_azimuths"], dtype=np.float64),
+        ranges=np.asarray(meta["bin_ranges"], dtype=np.float64),
         ping_number=int(meta["ping_number"]),
-        timestamp=float(meta["timestamp"]),
+        stamp=float(meta["timestamp"]),
         sound_speed=float(meta["sound_speed"]),
+        frequency=float(meta["frequency"]),
         beam_width=float(meta["beam_width"]),
         aperture=float(meta["aperture"]),
         bin_length=float(meta["bin_length"]),

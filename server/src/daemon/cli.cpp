@@ -32,19 +32,24 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     std::optional<std::string> config, scene, gl, pose, mount, renderSize, shaderDir;
     std::optional<double> fov, aperture, minRange, maxRange, soundSpeed;
     std::optional<int> beams, bins;
-    std::vector<std::string> outputs, resourcePaths;
-    bool once = false;
+    std::vector<std::string> outputs, resourcePaths, listen;
+    bool once = false, allowRemote = false;
 
     app.add_option("--config", config, "YAML config file (see scenes/demo_fls/sonar.yaml)");
     app.add_option("--scene", scene, "SDF world or model file; overrides the config's scene");
-    app.add_flag("--once", once, "render one frame, write the --out files and exit");
+    app.add_option("--listen", listen, std::string("serve the native protocol at tcp://HOST:PORT, "
+                                                   "serial:///dev/ttyX?baud=N or pty:///PATH (a new "
+                                                   "pseudo-terminal, its name linked at PATH); "
+                                                   "repeatable; default ") + kDefaultListen);
+    app.add_flag("--allow-remote", allowRemote, "allow --listen addresses beyond the loopback");
+    app.add_flag("--once", once, "render one frame of the first sonar, write the --out files and exit");
     app.add_option("--out", outputs, "output file: .npy (float32 beams x bins, plus PATH.json metadata) "
                                      "or .png (fan image); repeatable");
     app.add_option("--gl", gl, "GL context: auto, egl-device, egl-surfaceless or osmesa (the last "
                                "only in sonarsimd-osmesa). auto tries a GPU device, then EGL "
                                "surfaceless, then runs sonarsimd-osmesa");
     app.add_option("--pose", pose, "vehicle pose in the world (ENU): X,Y,Z,ROLL,PITCH,YAW in m and deg");
-    app.add_option("--mount", mount, "sonar mount in the vehicle (FLU): X,Y,Z,ROLL,PITCH,YAW in m and deg; "
+    app.add_option("--mount", mount, "first sonar's mount in the vehicle (FLU): X,Y,Z,ROLL,PITCH,YAW in m and deg; "
                                      "positive pitch tilts it down");
     app.add_option("--fov-deg", fov, "horizontal field of view, deg, 0.1..360");
     app.add_option("--aperture-deg", aperture, "vertical (true-elevation) aperture, deg, up to 120");
@@ -78,34 +83,47 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
         }
     }
     if (pose) c.vehiclePose = parsePose(*pose, "--pose");
-    if (mount) c.mountPose = parsePose(*mount, "--mount");
-    if (fov) c.sonar.fovHorizontal = deg2rad(*fov);
-    if (aperture) c.sonar.apertureVertical = deg2rad(*aperture);
-    if (beams) c.sonar.beams = *beams;
-    if (bins) c.sonar.bins = *bins;
-    if (minRange) c.sonar.minRange = *minRange;
-    if (maxRange) c.sonar.maxRange = *maxRange;
-    if (soundSpeed) c.sonar.soundSpeed = *soundSpeed;
-    if (renderSize) c.sonar.renderSize = parseRenderSize(*renderSize);
+    // The sonar flags set the first sonar of the config.
+    auto& first = c.sonars.front();
+    if (mount) first.mount = parsePose(*mount, "--mount");
+    if (fov) first.fls.fovHorizontal = deg2rad(*fov);
+    if (aperture) first.fls.apertureVertical = deg2rad(*aperture);
+    if (beams) first.fls.beams = *beams;
+    if (bins) first.fls.bins = *bins;
+    if (minRange) first.fls.minRange = *minRange;
+    if (maxRange) first.fls.maxRange = *maxRange;
+    if (soundSpeed) first.fls.soundSpeed = *soundSpeed;
+    if (renderSize) first.fls.renderSize = parseRenderSize(*renderSize);
     for (const auto& p : resourcePaths) c.resourcePaths.emplace_back(p);
     if (shaderDir) c.shaderDir = *shaderDir;
     for (const auto& o : outputs) c.outputs.emplace_back(o);
+    if (!listen.empty()) c.listen = listen;
+    c.allowRemote = c.allowRemote || allowRemote;
     c.once = once;
     try {
         validate(c);
     } catch (const sonar::ConfigError& e) {
-        // A bad value that no flag overrode came from the config file: say which.
-        const std::string field = std::string(e.what()).substr(0, std::string(e.what()).find(':'));
-        const std::map<std::string, bool> fromFlag{
-            {"fov_deg", bool(fov)},         {"aperture_deg", bool(aperture)}, {"beams", bool(beams)},
-            {"bins", bool(bins)},           {"min_range", bool(minRange)},    {"max_range", bool(maxRange)},
-            {"sound_speed", bool(soundSpeed)}, {"render_size", bool(renderSize)}};
-        const auto it = fromFlag.find(field);
-        if (it != fromFlag.end() && !it->second) {
-            const std::string file = config ? *config : demoConfigPath().string();
-            throw sonar::ConfigError(file + ": sonar." + e.what());
-        }
-        throw;
+        // Name the flag that set a bad value, or else the file it came from.
+        const std::string what = e.what();
+        const std::string field = what.substr(0, what.find(':'));
+        const std::map<std::string, std::pair<bool, const char*>> flags{
+            {"sonars[0].fov_deg", {bool(fov), "--fov-deg"}},
+            {"sonars[0].aperture_deg", {bool(aperture), "--aperture-deg"}},
+            {"sonars[0].beams", {bool(beams), "--beams"}},
+            {"sonars[0].bins", {bool(bins), "--bins"}},
+            {"sonars[0].min_range", {bool(minRange), "--min-range"}},
+            {"sonars[0].max_range", {bool(maxRange), "--max-range"}},
+            {"sonars[0].sound_speed", {bool(soundSpeed), "--sound-speed"}},
+            {"sonars[0].render_size", {bool(renderSize), "--render-size"}},
+            {"sonars[0].mount", {bool(mount), "--mount"}},
+            {"vehicle_pose", {bool(pose), "--pose"}},
+            {"listen", {!listen.empty(), "--listen"}}};
+        const auto it = flags.find(field);
+        if (it != flags.end() && it->second.first)
+            throw sonar::ConfigError(it->second.second + what.substr(field.size()));
+        if (what.rfind("--", 0) == 0) throw;
+        const std::string file = config ? *config : demoConfigPath().string();
+        throw sonar::ConfigError(file + ": " + what);
     }
     return c;
 }

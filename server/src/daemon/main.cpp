@@ -1,4 +1,5 @@
-// sonarsimd: loads the scene, renders the sonar and writes its frame.
+// sonarsimd: loads the scene, then serves its sonars over the native
+// protocol, or with --once renders one frame into files.
 #include <unistd.h>
 
 #include <osg/Notify>
@@ -8,8 +9,13 @@
 #include <iostream>
 #include <vector>
 
+#include <asio.hpp>
+
 #include "daemon/cli.hpp"
 #include "daemon/fls_pipeline.hpp"
+#include "daemon/render_thread.hpp"
+#include "daemon/server.hpp"
+#include "io/listeners.hpp"
 #include "output/fan_image.hpp"
 #include "output/npy_writer.hpp"
 #include "render/shader_program.hpp"
@@ -46,25 +52,13 @@ void writeOutputs(const sonar::SonarFrame& frame, const std::vector<fs::path>& o
     }
 }
 
-int run(int argc, char** argv) {
-    int exitCode = -1;
-    const daemon::RunConfig config = daemon::parseCommandLine(argc, argv, exitCode);
-    if (exitCode >= 0) return exitCode;
-    if (!config.once) {
-        std::cerr << "sonarsimd: nothing to do: streaming is not available yet; "
-                     "use --once --out FILE.npy|FILE.png\n";
-        return 2;
-    }
+void printContext(const gl::ContextInfo& info) {
+    std::cout << "GL backend: " << info.backend << "\nGL_VENDOR: " << info.vendor
+              << "\nGL_RENDERER: " << info.renderer << "\nGL_VERSION: " << info.version << "\n";
+}
 
-    // Fail on bad scenes before paying for a GL context.
-    const scene::ResourceResolver resolver = [&] {
-        auto paths = config.resourcePaths;
-        const auto env = scene::ResourceResolver::environmentPaths();
-        paths.insert(paths.end(), env.begin(), env.end());
-        return scene::ResourceResolver(paths);
-    }();
-    const scene::Scene world = scene::loadSdfWorld(config.scene, resolver);
-
+// --once: one frame of the first sonar, into files.
+int renderOnce(const daemon::RunConfig& config, const scene::Scene& world, char** argv) {
     std::unique_ptr<gl::HeadlessContext> context;
     try {
         context = gl::createContext(config.backend);
@@ -72,13 +66,8 @@ int run(int argc, char** argv) {
         if (config.backend == gl::Backend::Auto && !gl::isOSMesaBuild()) execOSMesaBuild(argv, e.what());
         throw;
     }
-    const auto& info = context->info();
-    std::cout << "GL backend: " << info.backend << "\nGL_VENDOR: " << info.vendor
-              << "\nGL_RENDERER: " << info.renderer << "\nGL_VERSION: " << info.version << "\n";
-    std::cout << "scene: " << config.scene.string() << " (" << world.visuals << " visuals, "
-              << world.triangles << " triangles)\n";
-
-    daemon::FlsPipeline pipeline(*context, world, config.shaderDir, config.sonar);
+    printContext(context->info());
+    daemon::FlsPipeline pipeline(*context, world, config.shaderDir, config.sonars.front().fls);
     std::cout << "views:";
     for (const auto& v : pipeline.sonar().views()) std::cout << " " << v.width << "x" << v.height;
     std::cout << "\n";
@@ -94,6 +83,62 @@ int run(int argc, char** argv) {
                 frame.beams(), frame.bins(), t.renderMs, t.readbackMs, t.binningMs, t.totalMs);
     writeOutputs(frame, config.outputs);
     return 0;
+}
+
+// The daemon: the render thread, and the network on this thread until
+// SIGINT or SIGTERM.
+int serve(const daemon::RunConfig& config, const scene::Scene& world, char** argv) {
+    asio::io_context io;
+    std::unique_ptr<daemon::Server> server;
+    const auto sink = [&io, &server](daemon::Delivery d) {
+        asio::post(io, [&server, d = std::move(d)]() mutable { server->deliver(std::move(d)); });
+    };
+    std::unique_ptr<daemon::RenderThread> renderer;
+    try {
+        renderer = std::make_unique<daemon::RenderThread>(config, world, sink);
+    } catch (const gl::ContextError& e) {
+        if (config.backend == gl::Backend::Auto && !gl::isOSMesaBuild()) execOSMesaBuild(argv, e.what());
+        throw;
+    }
+    printContext(renderer->contextInfo());
+    server = std::make_unique<daemon::Server>(io, config, renderer->contextInfo().renderer);
+    server->attach(*renderer);
+
+    std::vector<std::unique_ptr<io::Listener>> listeners;
+    for (const auto& url : config.listen) {
+        listeners.push_back(io::listen(io, io::parseEndpoint(url), [&server](std::unique_ptr<io::ByteChannel> c) {
+            server->accept(std::move(c));
+        }));
+        std::cout << "listening on " << listeners.back()->address() << "\n";
+    }
+    for (const auto& s : config.sonars)
+        std::cout << "sonar '" << s.name << "': " << s.fls.beams << " beams x " << s.fls.bins << " bins, "
+                  << s.fls.minRange << "-" << s.fls.maxRange << " m, up to " << s.fls.pingRate() << " pings/s\n";
+    asio::signal_set signals(io, SIGINT, SIGTERM);
+    signals.async_wait([&io](const std::error_code&, int) { io.stop(); });
+    io.run();
+    std::cout << "sonarsimd: stopping\n";
+    listeners.clear();
+    renderer.reset();  // joins the render thread before the server goes
+    return 0;
+}
+
+int run(int argc, char** argv) {
+    int exitCode = -1;
+    const daemon::RunConfig config = daemon::parseCommandLine(argc, argv, exitCode);
+    if (exitCode >= 0) return exitCode;
+
+    // Fail on bad scenes before paying for a GL context.
+    const scene::ResourceResolver resolver = [&] {
+        auto paths = config.resourcePaths;
+        const auto env = scene::ResourceResolver::environmentPaths();
+        paths.insert(paths.end(), env.begin(), env.end());
+        return scene::ResourceResolver(paths);
+    }();
+    const scene::Scene world = scene::loadSdfWorld(config.scene, resolver);
+    std::cout << "scene: " << config.scene.string() << " (" << world.visuals << " visuals, "
+              << world.triangles << " triangles)\n";
+    return config.once ? renderOnce(config, world, argv) : serve(config, world, argv);
 }
 
 }  // namespace
@@ -117,6 +162,9 @@ int main(int argc, char** argv) {
     } catch (const render::RenderError& e) {
         std::cerr << "sonarsimd: rendering failed: " << e.what() << "\n";
         return 5;
+    } catch (const io::TransportError& e) {
+        std::cerr << "sonarsimd: cannot listen: " << e.what() << "\n";
+        return 6;
     } catch (const std::exception& e) {
         std::cerr << "sonarsimd: error: " << e.what() << "\n";
         return 1;

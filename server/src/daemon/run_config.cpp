@@ -1,5 +1,7 @@
 #include "daemon/run_config.hpp"
 
+#include "io/endpoint.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -50,28 +52,39 @@ Pose yamlPose(const YAML::Node& node, const std::string& key) {
     return poseFromRpyDeg(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
-void readSonar(const YAML::Node& node, RunConfig& c) {
-    if (!node.IsMap()) throw ConfigError("sonar: expected a map");
+SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
+    if (!node.IsMap()) throw ConfigError(at + ": expected a map");
+    SonarSpec spec;
+    auto& s = spec.fls;
     for (const auto& kv : node) {
         const auto key = kv.first.as<std::string>();
         const YAML::Node& v = kv.second;
-        auto& s = c.sonar;
-        if (key == "type") {
-            if (text(v, "sonar.type") != "fls") throw ConfigError("sonar.type: only 'fls' is supported, got '" + text(v, "sonar.type") + "'");
-        } else if (key == "mount") c.mountPose = yamlPose(v, "sonar.mount");
-        else if (key == "fov_deg") s.fovHorizontal = deg2rad(scalar<double>(v, "sonar.fov_deg"));
-        else if (key == "aperture_deg") s.apertureVertical = deg2rad(scalar<double>(v, "sonar.aperture_deg"));
-        else if (key == "beams") s.beams = scalar<int>(v, "sonar.beams");
-        else if (key == "bins") s.bins = scalar<int>(v, "sonar.bins");
-        else if (key == "min_range") s.minRange = scalar<double>(v, "sonar.min_range");
-        else if (key == "max_range") s.maxRange = scalar<double>(v, "sonar.max_range");
-        else if (key == "sound_speed") s.soundSpeed = scalar<double>(v, "sonar.sound_speed");
+        const std::string field = at + "." + key;
+        if (key == "name") spec.name = text(v, field);
+        else if (key == "type") {
+            if (text(v, field) != "fls") throw ConfigError(field + ": only 'fls' is supported, got '" + text(v, field) + "'");
+        } else if (key == "mount") spec.mount = yamlPose(v, field);
+        else if (key == "fov_deg") s.fovHorizontal = deg2rad(scalar<double>(v, field));
+        else if (key == "aperture_deg") s.apertureVertical = deg2rad(scalar<double>(v, field));
+        else if (key == "beams") s.beams = scalar<int>(v, field);
+        else if (key == "bins") s.bins = scalar<int>(v, field);
+        else if (key == "min_range") s.minRange = scalar<double>(v, field);
+        else if (key == "max_range") s.maxRange = scalar<double>(v, field);
+        else if (key == "sound_speed") s.soundSpeed = scalar<double>(v, field);
+        else if (key == "frequency") s.frequency = scalar<double>(v, field);
+        else if (key == "gain_db") s.gainDb = scalar<double>(v, field);
+        else if (key == "seed") s.seed = scalar<std::uint64_t>(v, field);
+        else if (key == "max_ping_rate") s.maxPingRate = scalar<double>(v, field);
+        else if (key == "dtype") s.sampleType = sonar::parseSampleType(text(v, field), field);
+        else if (key == "db_min") s.dbMin = scalar<double>(v, field);
+        else if (key == "db_max") s.dbMax = scalar<double>(v, field);
         else if (key == "render_size") {
-            if (!v.IsSequence() || v.size() != 2) throw ConfigError("sonar.render_size: expected [width, height]");
-            s.renderSize = sonar::RenderSize{scalar<int>(v[0], "sonar.render_size"), scalar<int>(v[1], "sonar.render_size")};
+            if (!v.IsSequence() || v.size() != 2) throw ConfigError(field + ": expected [width, height]");
+            s.renderSize = sonar::RenderSize{scalar<int>(v[0], field), scalar<int>(v[1], field)};
         } else
-            throw ConfigError("sonar." + key + ": unknown key");
+            throw ConfigError(field + ": unknown key");
     }
+    return spec;
 }
 
 }  // namespace
@@ -105,8 +118,22 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                     throw ConfigError(std::string("gl: ") + e.what());
                 }
             } else if (key == "vehicle_pose") c.vehiclePose = yamlPose(v, "vehicle_pose");
-            else if (key == "sonar") readSonar(v, c);
-            else throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonar)");
+            else if (key == "sonars") {
+                if (!v.IsSequence() || v.size() == 0) throw ConfigError("sonars: expected a list of one or more sonars");
+                c.sonars.clear();
+                for (std::size_t i = 0; i < v.size(); ++i)
+                    c.sonars.push_back(readSonar(v[i], "sonars[" + std::to_string(i) + "]"));
+            } else if (key == "listen") {
+                c.listen.clear();
+                if (v.IsSequence())
+                    for (const auto& url : v) c.listen.push_back(text(url, "listen"));
+                else
+                    c.listen.push_back(text(v, "listen"));
+            } else if (key == "allow_remote") c.allowRemote = scalar<bool>(v, "allow_remote");
+            else if (key == "client_queue") c.clientQueue = scalar<int>(v, "client_queue");
+            else
+                throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonars, "
+                                        "listen, allow_remote, client_queue)");
         }
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
@@ -133,10 +160,37 @@ Pose parsePose(const std::string& text, const std::string& field) {
 }
 
 void validate(const RunConfig& c) {
-    sonar::validate(c.sonar);
+    if (c.sonars.empty()) throw ConfigError("sonars: at least one sonar is needed");
+    for (std::size_t i = 0; i < c.sonars.size(); ++i) {
+        const std::string at = "sonars[" + std::to_string(i) + "]";
+        try {
+            sonar::validate(c.sonars[i].fls);
+        } catch (const ConfigError& e) {
+            throw ConfigError(at + "." + e.what());
+        }
+        if (!isFinite(c.sonars[i].mount)) throw ConfigError(at + ".mount: must be finite (got NaN or infinity)");
+        if (c.sonars[i].name.empty()) throw ConfigError(at + ".name: must not be empty");
+        for (std::size_t j = 0; j < i; ++j)
+            if (c.sonars[j].name == c.sonars[i].name)
+                throw ConfigError(at + ".name: '" + c.sonars[i].name + "' is already the name of sonars[" +
+                                  std::to_string(j) + "]");
+    }
     if (!isFinite(c.vehiclePose)) throw ConfigError("vehicle_pose: must be finite (got NaN or infinity)");
-    if (!isFinite(c.mountPose)) throw ConfigError("sonar.mount: must be finite (got NaN or infinity)");
     if (c.scene.empty()) throw ConfigError("scene: no scene file given");
+    if (c.listen.empty() && !c.once) throw ConfigError("listen: no address to serve on");
+    for (const auto& url : c.listen) {
+        io::Endpoint endpoint;
+        try {
+            endpoint = io::parseEndpoint(url);
+        } catch (const std::invalid_argument& e) {
+            throw ConfigError(std::string("listen: ") + e.what());
+        }
+        if (endpoint.kind == io::Endpoint::Kind::Tcp && !io::isLoopback(endpoint.host) && !c.allowRemote)
+            throw ConfigError("listen: " + url + " is reachable beyond this machine; pass --allow-remote "
+                              "(or allow_remote: true) to serve it");
+    }
+    if (c.clientQueue < 1 || c.clientQueue > 1024)
+        throw ConfigError("client_queue: must be within [1, 1024], got " + std::to_string(c.clientQueue));
     for (const auto& out : c.outputs) {
         const auto ext = out.extension();
         if (ext != ".npy" && ext != ".png")

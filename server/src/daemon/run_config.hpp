@@ -7,9 +7,14 @@
 #include <vector>
 
 #include "gl/headless_context.hpp"
-#include "sonar/fls_config.hpp"
+#include "sonar/sonar_spec.hpp"
 
 namespace sonarsim::daemon {
+
+// The port the daemon listens on when nothing says otherwise.
+inline constexpr const char* kDefaultListen = "tcp://127.0.0.1:4750";
+
+using sonar::SonarSpec;
 
 struct RunConfig {
     std::filesystem::path scene;
@@ -17,12 +22,15 @@ struct RunConfig {
     std::filesystem::path shaderDir;
     gl::Backend backend = gl::Backend::Auto;
     Pose vehiclePose;  // vehicle body (FLU) in the world (ENU)
-    Pose mountPose;    // sonar in the vehicle body frame
-    sonar::FlsConfig sonar;
+    std::vector<SonarSpec> sonars{SonarSpec{}};
+    // tcp://HOST:PORT, serial:///dev/ttyX?baud=N, pty:///path/to/link
+    std::vector<std::string> listen{kDefaultListen};
+    bool allowRemote = false;  // listening beyond the loopback must be asked for
+    int clientQueue = 4;       // stream frames queued per client before the oldest is dropped
     std::vector<std::filesystem::path> outputs;  // .npy and/or .png
     bool once = false;
 
-    Pose sonarPose() const { return vehiclePose * mountPose; }
+    Pose sonarPose(std::size_t i = 0) const { return vehiclePose * sonars.at(i).mount; }
 };
 
 // Reads a YAML config into `config`; relative paths in it are relative to
@@ -34,7 +42,8 @@ void loadConfigFile(const std::filesystem::path& file, RunConfig& config);
 // body's x, y, z; positive pitch in FLU points the nose down).
 Pose parsePose(const std::string& text, const std::string& field);
 
-// Throws sonar::ConfigError naming the field at fault.
+// Throws sonar::ConfigError naming the field at fault, as the YAML key
+// path: "sonars[0].bins: ...".
 void validate(const RunConfig& config);
 
 }  // namespace sonarsim::daemon

@@ -42,6 +42,7 @@ void writeMetadataJson(const sonar::SonarFrame& f, const std::filesystem::path& 
         {"ping_number", f.pingNumber},
         {"timestamp", f.timestamp},
         {"sound_speed", f.soundSpeed},
+        {"frequency", f.frequency},
         {"beam_width", f.beamWidth},
         {"aperture", f.aperture},
         {"bin_length", f.binLength},

@@ -145,9 +145,13 @@ GBufferRenderer::~GBufferRenderer() {
     osg::State& state = *gc_->getState();
     if (osg::Node* scene = viewer_->getSceneData()) scene->releaseGLObjects(&state);
     for (auto& cam : cameras_) cam->releaseGLObjects(&state);
-    state.disableAllVertexArrays();
-    state.unbindVertexBufferObject();
-    state.unbindElementBufferObject();
+    // A state that never drew has set nothing (nor loaded the GL extensions
+    // these calls need).
+    if (drawn_) {
+        state.disableAllVertexArrays();
+        state.unbindVertexBufferObject();
+        state.unbindElementBufferObject();
+    }
     viewer_->setSceneData(nullptr);
     gc_->close(true);
     viewer_ = nullptr;
@@ -160,6 +164,7 @@ const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, Rende
         cameras_[i]->setViewMatrix(osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw)));
     const auto t0 = Clock::now();
     viewer_->frame();
+    drawn_ = true;
     glFinish();  // so that readback time excludes rasterisation
     const auto t1 = Clock::now();
     osg::State& state = *gc_->getState();

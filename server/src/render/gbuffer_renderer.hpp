@@ -65,6 +65,7 @@ private:
     osg::ref_ptr<osgViewer::Viewer> viewer_;
     std::vector<osg::ref_ptr<osg::Camera>> cameras_;
     bool firstFrameChecked_ = false;
+    bool drawn_ = false;  // a frame has been drawn with this state
 };
 
 }  // namespace sonarsim::render

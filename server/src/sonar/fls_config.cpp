@@ -13,6 +13,17 @@ namespace {
 }
 }  // namespace
 
+bool operator==(const FlsConfig& a, const FlsConfig& b) {
+    const auto size = [](const std::optional<RenderSize>& r) {
+        return r ? std::pair<int, int>{r->width, r->height} : std::pair<int, int>{-1, -1};
+    };
+    return a.fovHorizontal == b.fovHorizontal && a.apertureVertical == b.apertureVertical && a.beams == b.beams &&
+           a.bins == b.bins && a.minRange == b.minRange && a.maxRange == b.maxRange && a.soundSpeed == b.soundSpeed &&
+           size(a.renderSize) == size(b.renderSize) && a.frequency == b.frequency && a.gainDb == b.gainDb &&
+           a.seed == b.seed && a.maxPingRate == b.maxPingRate && a.sampleType == b.sampleType && a.dbMin == b.dbMin &&
+           a.dbMax == b.dbMax;
+}
+
 void validate(const FlsConfig& c) {
     if (!(c.fovHorizontal >= FlsLimits::kMinFov && c.fovHorizontal <= FlsLimits::kMaxFov))
         fail("fov_deg", "must be within [0.1, 360] degrees", rad2deg(c.fovHorizontal));
@@ -28,6 +39,13 @@ void validate(const FlsConfig& c) {
         fail("max_range", "must be greater than min_range and at most 1000 m", c.maxRange);
     if (!(c.soundSpeed >= acoustics::kMinSoundSpeed && c.soundSpeed <= acoustics::kMaxSoundSpeed))
         fail("sound_speed", "must be within [1300, 1800] m/s", c.soundSpeed);
+    if (!(c.frequency >= FlsLimits::kMinFrequency && c.frequency <= FlsLimits::kMaxFrequency))
+        fail("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
+    if (!(std::abs(c.gainDb) <= FlsLimits::kMaxGainDb)) fail("gain_db", "must be within [-200, 200] dB", c.gainDb);
+    if (!(c.maxPingRate > 0.0 && c.maxPingRate <= FlsLimits::kMaxPingRate))
+        fail("max_ping_rate", "must be within (0, 1000] Hz", c.maxPingRate);
+    if (!std::isfinite(c.dbMin)) fail("db_min", "must be finite", c.dbMin);
+    if (!(c.dbMax > c.dbMin && std::isfinite(c.dbMax))) fail("db_max", "must be finite and above db_min", c.dbMax);
     if (c.renderSize) {
         const auto& s = *c.renderSize;
         if (s.width < 1 || s.width > FlsLimits::kMaxRenderSize)
@@ -35,6 +53,22 @@ void validate(const FlsConfig& c) {
         if (s.height < 1 || s.height > FlsLimits::kMaxRenderSize)
             fail("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.height);
     }
+}
+
+SampleType parseSampleType(const std::string& text, const std::string& field) {
+    if (text == "f32") return SampleType::F32;
+    if (text == "u16") return SampleType::U16;
+    if (text == "u8") return SampleType::U8;
+    throw ConfigError(field + ": expected f32, u16 or u8, got '" + text + "'");
+}
+
+const char* toString(SampleType type) {
+    switch (type) {
+        case SampleType::F32: return "f32";
+        case SampleType::U16: return "u16";
+        case SampleType::U8: return "u8";
+    }
+    return "?";
 }
 
 }  // namespace sonarsim::sonar

@@ -1,6 +1,8 @@
 // Parameters of a forward-looking (multibeam imaging) sonar.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -24,7 +26,15 @@ struct FlsLimits {
     static constexpr double kMaxAperture = deg2rad(120.0);
     static constexpr double kMaxRange = 1000.0;  // m; beyond any imaging sonar
     static constexpr int kMaxRenderSize = 8192;
+    static constexpr double kMinFrequency = 1e3;    // Hz
+    static constexpr double kMaxFrequency = 10e6;   // Hz; above every imaging sonar
+    static constexpr double kMaxGainDb = 200.0;     // |gain|
+    static constexpr double kMaxPingRate = 1000.0;  // Hz
 };
+
+// Sample type of frames on the wire; f32 is the frame itself, u8 and u16
+// are dB quantised over [dbMin, dbMax].
+enum class SampleType { F32, U16, U8 };
 
 struct RenderSize {
     int width = 0;
@@ -40,12 +50,30 @@ struct FlsConfig {
     double maxRange = 50.0;  // m
     double soundSpeed = acoustics::kSoundSpeedSeawater;  // m/s
     std::optional<RenderSize> renderSize;  // per view; automatic when empty
+    // The seed's FLS example configuration (seed-method.md) runs at 350 kHz.
+    double frequency = 350e3;  // Hz, carrier
+    double gainDb = 0.0;       // applied to the echo energy
+    std::uint64_t seed = 0;    // for the noise model; the model is noise-free so far
+    double maxPingRate = 15.0; // Hz, cap on the realtime rate (below c / 2R)
+    SampleType sampleType = SampleType::F32;
+    double dbMin = -100.0;  // dB re the source level, u8/u16 code 0
+    double dbMax = -20.0;   // dB, the top code
 
     double beamWidth() const { return fovHorizontal / beams; }
     double binLength() const { return (maxRange - minRange) / bins; }
+    // The fastest the head can ping: one round trip to max_range, capped.
+    double pingRate() const { return std::min(soundSpeed / (2.0 * maxRange), maxPingRate); }
 };
 
-// Throws ConfigError("<field>: ...") for the first invalid field.
+bool operator==(const FlsConfig& a, const FlsConfig& b);
+inline bool operator!=(const FlsConfig& a, const FlsConfig& b) { return !(a == b); }
+
+// Throws ConfigError("<field>: ...") for the first invalid field; fields
+// are named as in the YAML config.
 void validate(const FlsConfig& config);
+
+// "f32", "u16", "u8"; throws ConfigError naming `field` otherwise.
+SampleType parseSampleType(const std::string& text, const std::string& field);
+const char* toString(SampleType type);
 
 }  // namespace sonarsim::sonar

@@ -1,5 +1,7 @@
 #include "sonar/forward_looking_sonar.hpp"
 
+#include "acoustics/decibels.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <system_error>
@@ -44,6 +46,7 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     f.timestamp = timestamp;
     f.sonarPose = sonarPose;
     f.soundSpeed = config_.soundSpeed;
+    f.frequency = config_.frequency;
     f.beamWidth = config_.beamWidth();
     f.aperture = config_.apertureVertical;
     f.binLength = config_.binLength();
@@ -75,6 +78,10 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     for (auto& t : threads) t.join();
     for (size_t w = 1; w < workers_.size(); ++w) workers_[0].merge(workers_[w]);
     workers_[0].finish(f.data);
+    if (config_.gainDb != 0.0) {
+        const float gain = float(acoustics::dbToPowerRatio(config_.gainDb));
+        for (float& v : f.data) v *= gain;
+    }
     if (stats) {
         *stats = {};
         for (const auto& s : partial) {

@@ -14,6 +14,7 @@ struct SonarFrame {
     double timestamp = 0.0;    // s, simulation time of transmission
     Pose sonarPose;            // sonar frame (FLU) in the world (ENU)
     double soundSpeed = 0.0;   // m/s
+    double frequency = 0.0;    // Hz, carrier
     double beamWidth = 0.0;    // rad, horizontal width of each beam
     double aperture = 0.0;     // rad, vertical (true-elevation) aperture
     double binLength = 0.0;    // m, range extent of each bin

@@ -1,0 +1,396 @@
+"""``sonarsim``: view, record, replay and inspect a sonarsim server.
+
+    sonarsim view [URL] [--out FILE.png|FILE.mp4] [--frames N] [--mode realtime|fast] [--sonar NAME]
+    sonarsim view --recording FILE.ssrec --out x.mp4
+    sonarsim record URL FILE.ssrec [--frames N] [--duration S] [--mode realtime|fast]
+    sonarsim replay FILE.ssrec [--listen tcp://127.0.0.1:PORT] [--fast]
+    sonarsim info [URL]
+
+URL defaults to tcp://127.0.0.1:4750 (sonarsimd's default). Errors (no
+server, an Error from it, a damaged recording) are one line on stderr and
+exit status 1; bad arguments exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import signal
+import sys
+import threading
+import time
+import urllib.parse
+from typing import Iterator
+
+from sonarsim import sonarsim_pb2 as pb
+from sonarsim import wire
+from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame
+
+PROG = "sonarsim"
+
+
+class CliError(Exception):
+    """An error for people: printed as one line, exit status 1."""
+
+
+def _url(text: str) -> str:
+    u = urllib.parse.urlsplit(text)
+    if u.scheme == "tcp":
+        try:
+            port = u.port
+        except ValueError:
+            port = None
+        if not u.hostname or port is None:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected tcp://HOST:PORT")
+    elif u.scheme == "serial":
+        if not u.path:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected serial:///dev/ttyX?baud=N")
+    else:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected tcp://HOST:PORT or serial:///dev/ttyX?baud=N")
+    return text
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{text} is not at least 1")
+    return v
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (v > 0 and math.isfinite(v)):
+        raise argparse.ArgumentTypeError(f"{text} is not a positive number")
+    return v
+
+
+def _connect(url: str, wait: float = 0.0) -> Client:
+    """Connects, retrying for `wait` seconds while nothing listens yet (a daemon starting)."""
+    deadline = time.monotonic() + wait
+    while True:
+        try:
+            return Client(url, name="sonarsim-cli")
+        except ServerError:
+            raise
+        except ConnectionRefusedError as e:
+            if time.monotonic() >= deadline:
+                raise CliError(f"cannot connect to {url}: {e.strerror or e}") from None
+            time.sleep(0.2)
+        except (OSError, ConnectionError) as e:
+            raise CliError(f"cannot connect to {url}: {e.strerror or e}") from None
+
+
+def _terminate_as_interrupt() -> None:
+    """SIGTERM ends the command like Ctrl-C does (files are closed properly)."""
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, handler)
+
+
+def _ping_rate(config: pb.SonarConfig) -> float:
+    rate = math.inf
+    if config.HasField("max_ping_rate") and config.max_ping_rate > 0:
+        rate = config.max_ping_rate
+    if config.HasField("sound_speed") and config.HasField("max_range") and config.max_range > 0:
+        rate = min(rate, config.sound_speed / (2 * config.max_range))
+    return rate if math.isfinite(rate) else 15.0
+
+
+def _config_of(info: pb.ServerInfo, sonar: str) -> pb.SonarConfig | None:
+    for c in info.sonars:
+        if c.name == sonar or not sonar:
+            return c
+    return None
+
+
+# --- view ----------------------------------------------------------------------------------------------------
+
+def _has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def _view(args) -> int:
+    import cv2
+
+    from sonarsim.fan import fan_image
+
+    _terminate_as_interrupt()
+    window = args.out is None and _has_display()
+    out = args.out
+    if out is None and not window:
+        out = "sonarsim-view.png"
+        print(f"no display (neither DISPLAY nor WAYLAND_DISPLAY is set): writing {out}", flush=True)
+    video = out is not None and out.lower().endswith(".mp4")
+    frames_wanted = args.frames if args.frames is not None else (50 if video else 1 if out else None)
+
+    client = None
+    if args.recording:
+        from sonarsim.recording import read_recording
+
+        info, recorded = read_recording(args.recording)
+        names = [c.name for c in info.sonars]
+        sonar = args.sonar or (names[0] if names else "")
+        if args.sonar and args.sonar not in names:
+            raise CliError(f"{args.recording}: no sonar named '{args.sonar}' (it has: {', '.join(names)})")
+        messages: Iterator[pb.SonarFrame] = (m for m in recorded if m.sonar == sonar)
+        source = args.recording
+    else:
+        client = _connect(args.url, args.wait)
+        info = client.info
+        sonar = args.sonar
+        client.subscribe(sonar, mode=args.mode)
+        messages = client.frame_messages()
+        source = args.url
+    config = _config_of(info, sonar)
+    fps = args.fps or (_ping_rate(config) if config is not None else 15.0)
+
+    writer = None
+    size = None
+    last = None
+    count = 0
+    try:
+        for m in messages:
+            image = fan_image(decode_frame(m), size=args.size, db_range=args.db_range,
+                              rings=not args.no_grid, labels=not args.no_grid)
+            count += 1
+            if window:
+                cv2.imshow(f"sonarsim {source}", image)
+                key = cv2.waitKey(1) & 0xFF
+                if key in (ord("q"), 27):
+                    break
+            elif video:
+                if writer is None:
+                    size = (image.shape[1], image.shape[0])
+                    writer = cv2.VideoWriter(out, cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+                    if not writer.isOpened():
+                        raise CliError(f"cannot write {out} (no mp4v encoder?)")
+                if (image.shape[1], image.shape[0]) != size:
+                    image = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+                writer.write(image)
+            else:
+                last = image
+            if frames_wanted is not None and count >= frames_wanted:
+                break
+    except KeyboardInterrupt:
+        pass
+    finally:
+        if writer is not None:
+            writer.release()
+        if client is not None:
+            client.close()
+        if window:
+            cv2.destroyAllWindows()
+    if count == 0:
+        raise CliError(f"{source}: no frames" + (f" of sonar '{sonar}'" if sonar else ""))
+    if video:
+        print(f"wrote {out}: {count} frames, {size[0]}x{size[1]} at {fps:g} fps", flush=True)
+    elif out is not None:
+        if not cv2.imwrite(out, last):
+            raise CliError(f"cannot write {out}")
+        print(f"wrote {out}: ping {m.ping_number}, "
+              f"{last.shape[1]}x{last.shape[0]}", flush=True)
+    if frames_wanted is not None and count < frames_wanted:
+        print(f"{PROG} view: {source} ended after {count} of {frames_wanted} frames", file=sys.stderr)
+    return 0
+
+
+# --- record --------------------------------------------------------------------------------------------------
+
+def _record(args) -> int:
+    from sonarsim.recording import Recorder
+
+    _terminate_as_interrupt()
+    client = _connect(args.url, args.wait)
+    try:
+        with Recorder(args.file, client.info) as rec:
+            client.subscribe(args.sonar, mode=args.mode, rate=args.rate)
+            start = time.monotonic()
+            deadline = start + args.duration if args.duration else None
+            try:
+                for m in client.frame_messages():
+                    rec.write(m)
+                    if args.frames and rec.frames >= args.frames:
+                        break
+                    if deadline is not None and time.monotonic() >= deadline:
+                        break
+            except KeyboardInterrupt:
+                pass
+            elapsed = time.monotonic() - start
+            print(f"recorded {rec.frames} frames, {rec.bytes} bytes to {args.file} in {elapsed:.1f} s", flush=True)
+    finally:
+        client.close()
+    return 0
+
+
+# --- replay --------------------------------------------------------------------------------------------------
+
+def _replay(args) -> int:
+    from sonarsim.replay import ReplayServer
+
+    stop = threading.Event()
+
+    def handler(signum, frame):
+        stop.set()
+
+    signal.signal(signal.SIGINT, handler)
+    signal.signal(signal.SIGTERM, handler)
+    try:
+        server = ReplayServer(args.file, listen=args.listen, pace="fast" if args.fast else "recorded",
+                              loop=not args.no_loop)
+    except FileNotFoundError as e:
+        raise CliError(f"{args.file}: {e.strerror}") from None
+    counts = {k: len(v) for k, v in server.frames.items()}
+    with server:
+        print(f"replaying {args.file}: " + ", ".join(f"{n} frames of {k}" for k, n in counts.items()), flush=True)
+        print(f"listening on {server.address}", flush=True)
+        while not stop.wait(0.5):
+            pass
+    return 0
+
+
+# --- info ----------------------------------------------------------------------------------------------------
+
+def _rpy_deg(q: pb.Quaternion) -> tuple:
+    w, x, y, z = q.w, q.x, q.y, q.z
+    if w == x == y == z == 0:
+        w = 1.0
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return tuple(math.degrees(a) for a in (roll, pitch, yaw))
+
+
+def _describe_sonar(c: pb.SonarConfig) -> list[str]:
+    kind = pb.SonarType.Name(c.type).replace("SONAR_TYPE_", "")
+    dtype = pb.DataType.Name(c.dtype).replace("DATA_TYPE_", "").lower()
+    p = c.mount.position
+    r, pt, y = _rpy_deg(c.mount.orientation)
+    lines = [
+        f"sonar {c.name} ({kind}): {c.beams} beams x {c.bins} bins",
+        f"  field of view {math.degrees(c.fov):g} deg, aperture {math.degrees(c.aperture):g} deg",
+        f"  range {c.min_range:g} to {c.max_range:g} m, sound speed {c.sound_speed:g} m/s",
+        f"  frequency {c.frequency / 1e3:g} kHz, gain {c.gain_db:g} dB, seed {c.seed}",
+        f"  ping rate {_ping_rate(c):g} Hz (max {c.max_ping_rate:g} Hz)",
+        f"  data {dtype}" + (f" over {c.db_min:g} to {c.db_max:g} dB" if c.dtype != pb.DATA_TYPE_F32 else
+                             f" (u8/u16 would span {c.db_min:g} to {c.db_max:g} dB)"),
+        f"  mount x {p.x:g} y {p.y:g} z {p.z:g} m, roll {r:.4g} pitch {pt:.4g} yaw {y:.4g} deg",
+    ]
+    return lines
+
+
+def _info(args) -> int:
+    client = _connect(args.url, args.wait)
+    try:
+        info = client.info
+        stats = client.stats()
+    finally:
+        client.close()
+    out = [
+        f"server {args.url}: sonarsim {info.server_version}, protocol {info.protocol_major}.{info.protocol_minor}",
+        f"GL renderer: {info.gl_renderer or '-'}",
+        f"scene: {info.scene or '-'}",
+        f"capabilities: {', '.join(info.capabilities) or '-'}",
+    ]
+    for c in info.sonars:
+        out += _describe_sonar(c)
+    out.append(f"stats: up {stats.uptime:.1f} s, {stats.connections} connections, "
+               f"{stats.frames_dropped} frames dropped")
+    for s in stats.sonars:
+        t = s.mean
+        out.append(f"  sonar {s.sonar}: {s.pings} pings, {s.ping_rate:g} Hz; mean ms: render {t.render_ms:.2f}, "
+                   f"readback {t.readback_ms:.2f}, binning {t.binning_ms:.2f}, encode {t.encode_ms:.2f}, "
+                   f"total {t.total_ms:.2f}")
+    for c in stats.clients:
+        out.append(f"  client {c.id} {c.peer}: {c.frames_sent} frames sent, {c.frames_dropped} dropped, "
+                   f"{c.bytes_sent} bytes, {c.errors} errors")
+    print("\n".join(out), flush=True)
+    return 0
+
+
+# --- main ----------------------------------------------------------------------------------------------------
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=PROG, description="View, record, replay and inspect a sonarsim server.")
+    p.add_argument("--wait", type=float, default=0.0, metavar="S",
+                   help="keep trying to connect for S seconds while the server starts (default 0)")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    modes = ("realtime", "fast")
+
+    v = sub.add_parser("view", help="draw fan images: a window, a PNG or an MP4",
+                       description="Subscribe and draw fan images (forward up, starboard right, dB below the "
+                                   "peak). With a display and no --out: a window (q or Esc quits). Otherwise: "
+                                   "--out FILE.png gets the last of --frames (default 1) frames; FILE.mp4 a "
+                                   "video of --frames (default 50).")
+    v.add_argument("url", nargs="?", type=_url, default=DEFAULT_URL, help=f"server (default {DEFAULT_URL})")
+    v.add_argument("--recording", metavar="FILE", help="view a recording instead of a server")
+    v.add_argument("--out", metavar="FILE", help="write FILE.png (or any image cv2 writes) or FILE.mp4")
+    v.add_argument("--frames", type=_positive_int, metavar="N", help="frames to draw")
+    v.add_argument("--mode", choices=modes, default="realtime", help="stream mode (default realtime)")
+    v.add_argument("--sonar", default="", metavar="NAME", help="sonar (default: the first)")
+    v.add_argument("--size", type=_positive_int, default=800, metavar="PX", help="longer side of the image")
+    v.add_argument("--db-range", type=_positive_float, default=50.0, metavar="DB", help="dB shown (default 50)")
+    v.add_argument("--fps", type=_positive_float, help="MP4 frame rate (default: the sonar's ping rate)")
+    v.add_argument("--no-grid", action="store_true", help="no range rings, bearing lines or labels")
+    v.set_defaults(func=_view)
+
+    r = sub.add_parser("record", help="record frames losslessly to a file",
+                       description="Subscribe and record every frame, as received, until --frames, --duration "
+                                   "or Ctrl-C.")
+    r.add_argument("url", type=_url, help="server, e.g. tcp://127.0.0.1:4750")
+    r.add_argument("file", help="recording to write (.ssrec)")
+    r.add_argument("--frames", type=_positive_int, metavar="N", help="stop after N frames")
+    r.add_argument("--duration", type=_positive_float, metavar="S", help="stop after S seconds")
+    r.add_argument("--mode", choices=modes, default="realtime", help="stream mode (default realtime)")
+    r.add_argument("--sonar", default="", metavar="NAME", help="sonar (default: the first)")
+    r.add_argument("--rate", type=float, default=0.0, metavar="HZ", help="most frames a second (0 = no cap)")
+    r.set_defaults(func=_record)
+
+    p_replay = sub.add_parser("replay", help="serve a recording like sonarsimd",
+                              description="Serve a recording over TCP until SIGINT or SIGTERM.")
+    p_replay.add_argument("file", help="recording (.ssrec)")
+    p_replay.add_argument("--listen", type=_url, default="tcp://127.0.0.1:4750", metavar="URL",
+                          help="tcp://HOST:PORT (default tcp://127.0.0.1:4750; port 0: any free one)")
+    p_replay.add_argument("--fast", action="store_true", help="stream as fast as clients read, not at the "
+                                                              "recorded pace")
+    p_replay.add_argument("--no-loop", action="store_true", help="end streams after the last frame")
+    p_replay.set_defaults(func=_replay)
+
+    i = sub.add_parser("info", help="the server's version, sonars and stats")
+    i.add_argument("url", nargs="?", type=_url, default=DEFAULT_URL, help=f"server (default {DEFAULT_URL})")
+    i.set_defaults(func=_info)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except CliError as e:
+        message = str(e)
+    except ServerError as e:
+        message = f"the server refused: {e}"
+    except wire.ProtocolError as e:
+        message = f"protocol error: {e}"
+    except ValueError as e:  # damaged recordings, bad values
+        message = str(e)
+    except (OSError, ConnectionError) as e:
+        message = f"{e.filename + ': ' if getattr(e, 'filename', None) else ''}{e.strerror or e}" \
+            if isinstance(e, OSError) else str(e)
+    except KeyboardInterrupt:
+        return 130
+    print(f"{PROG} {args.command}: {message}", file=sys.stderr)
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

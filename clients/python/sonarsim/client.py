@@ -1,0 +1,271 @@
+"""``sonarsim.Client``: talk to sonarsimd over TCP or a serial line.
+
+    client = sonarsim.Client("tcp://127.0.0.1:4750")
+    client.set_pose((0, 0, 5))                  # x, y, z in m; rpy in rad
+    frame = client.ping()                       # lockstep: render now
+    client.subscribe()                          # stream at the ping rate
+    for frame in client.frames():
+        ...
+
+Serial lines: ``sonarsim.Client("serial:///dev/ttyUSB0?baud=921600")``.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+import socket
+import urllib.parse
+from typing import Iterator, Sequence
+
+import numpy as np
+
+from sonarsim import sonarsim_pb2 as pb
+from sonarsim import wire
+from sonarsim.frame import Frame
+
+DEFAULT_URL = "tcp://127.0.0.1:4750"
+
+
+class ServerError(Exception):
+    """An Error message from the server; ``code`` is a sonarsim_pb2.ErrorCode."""
+
+    def __init__(self, code: int, text: str):
+        super().__init__(f"{pb.ErrorCode.Name(code)}: {text}")
+        self.code = code
+        self.text = text
+
+
+def pose3(position: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0.0, 0.0, 0.0)) -> pb.Pose3:
+    """A Pose3 from x, y, z (m) and roll, pitch, yaw (rad, about x, y, z of FLU)."""
+    r, p, y = (a / 2 for a in rpy)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    m = pb.Pose3()
+    m.position.x, m.position.y, m.position.z = (float(v) for v in position)
+    m.orientation.w = cr * cp * cy + sr * sp * sy
+    m.orientation.x = sr * cp * cy - cr * sp * sy
+    m.orientation.y = cr * sp * cy + sr * cp * sy
+    m.orientation.z = cr * cp * sy - sr * sp * cy
+    return m
+
+
+def decode_frame(m: pb.SonarFrame) -> Frame:
+    """A SonarFrame message as a Frame; u8/u16 codes are turned back into energy."""
+    shape = (m.beams, m.bins)
+    width = {pb.DATA_TYPE_F32: 4, pb.DATA_TYPE_U16: 2, pb.DATA_TYPE_U8: 1}.get(m.dtype)
+    if width is None:
+        raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE, f"frame dtype {m.dtype} is not f32, u16 or u8")
+    if len(m.data) != m.beams * m.bins * width:
+        raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE,
+                                 f"frame data has {len(m.data)} bytes, expected {m.beams * m.bins * width}")
+    codes = None
+    if width == 4:
+        data = np.frombuffer(m.data, dtype="<f4").reshape(shape)
+    else:
+        codes = np.frombuffer(m.data, dtype="<u2" if width == 2 else "u1").reshape(shape)
+        top = 65535.0 if width == 2 else 255.0
+        db = m.db_min + codes / top * (m.db_max - m.db_min)
+        data = np.where(codes > 0, 10.0 ** (db / 10.0), 0.0).astype(np.float32)
+    p, q = m.sonar_pose.position, m.sonar_pose.orientation
+    return Frame(
+        data=data,
+        azimuths=np.asarray(m.beam_azimuths, dtype=np.float64),
+        ranges=np.asarray(m.ranges, dtype=np.float64),
+        ping_number=m.ping_number,
+        stamp=m.stamp,
+        sound_speed=m.sound_speed,
+        beam_width=float(m.rx_beamwidths[0]) if m.rx_beamwidths else 0.0,
+        aperture=float(m.tx_beamwidths[0]) if m.tx_beamwidths else 0.0,
+        bin_length=m.bin_length,
+        position=(p.x, p.y, p.z),
+        orientation_wxyz=(q.w, q.x, q.y, q.z),
+        sonar=m.sonar,
+        frequency=m.frequency,
+        codes=codes,
+    )
+
+
+class _Tcp:
+    framed = staticmethod(wire.encode_frame)
+
+    def __init__(self, host: str, port: int, timeout: float):
+        self.sock = socket.create_connection((host, port), timeout=timeout)
+        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self.decoder = wire.StreamDecoder()
+
+    def send(self, data: bytes) -> None:
+        self.sock.sendall(data)
+
+    def recv(self) -> bytes:
+        return self.sock.recv(1 << 16)
+
+    def close(self) -> None:
+        self.sock.close()
+
+
+class _Serial:
+    framed = staticmethod(wire.encode_serial_frame)
+
+    def __init__(self, path: str, baud: int, timeout: float):
+        import serial  # pyserial; only serial users need it
+
+        self.port = serial.Serial(path, baudrate=baud, timeout=timeout)
+        self.decoder = wire.SerialDecoder()
+
+    def send(self, data: bytes) -> None:
+        self.port.write(data)
+
+    def recv(self) -> bytes:
+        data = self.port.read(max(1, self.port.in_waiting))
+        if not data:
+            raise TimeoutError("no bytes from the serial line within the timeout")
+        return data
+
+    def close(self) -> None:
+        self.port.close()
+
+
+def _open(url: str, timeout: float):
+    u = urllib.parse.urlsplit(url)
+    if u.scheme == "tcp":
+        if u.port is None:
+            raise ValueError(f"{url!r}: expected tcp://HOST:PORT")
+        return _Tcp(u.hostname, u.port, timeout)
+    if u.scheme == "serial":
+        query = urllib.parse.parse_qs(u.query)
+        return _Serial(u.path, int(query.get("baud", ["115200"])[0]), timeout)
+    raise ValueError(f"{url!r}: expected tcp://HOST:PORT or serial:///dev/ttyX?baud=N")
+
+
+class Client:
+    """A connection to sonarsimd (or to `sonarsim replay`). Not thread-safe.
+
+    Messages that get no reply (set_pose, subscribe, unsubscribe) are refused
+    with an Error that arrives later: the next call that reads raises it.
+    """
+
+    def __init__(self, url: str = DEFAULT_URL, timeout: float = 30.0, name: str = "sonarsim-python"):
+        self.url = url
+        self._link = _open(url, timeout)
+        self._next_id = 1
+        self._streamed: collections.deque[pb.Envelope] = collections.deque()
+        hello = pb.Envelope()
+        hello.hello.protocol_major = wire.VERSION
+        hello.hello.protocol_minor = wire.PROTOCOL_MINOR
+        hello.hello.client_name = name
+        self.info: pb.ServerInfo = self._request(hello, "server_info").server_info
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self._link.close()
+
+    @property
+    def sonars(self) -> list[str]:
+        return [s.name for s in self.info.sonars]
+
+    def send(self, message: pb.Envelope) -> None:
+        """Send one Envelope as it is (no reply is awaited)."""
+        self._link.send(self._link.framed(message))
+
+    def receive(self) -> pb.Envelope:
+        """The next Envelope from the server, whatever it is."""
+        while True:
+            payload = self._link.decoder.next()
+            if payload is not None:
+                return wire.parse_envelope(payload)
+            data = self._link.recv()
+            if not data:
+                raise ConnectionError(f"{self.url}: the server closed the connection")
+            self._link.decoder.feed(data)
+
+    def _request(self, message: pb.Envelope, expected: str) -> pb.Envelope:
+        message.request_id = self._next_id
+        self._next_id += 1
+        self.send(message)
+        while True:
+            reply = self.receive()
+            if reply.request_id != message.request_id:
+                if reply.HasField("sonar_frame"):
+                    self._streamed.append(reply)
+                elif reply.HasField("error"):
+                    raise ServerError(reply.error.code, reply.error.text)
+                continue
+            if reply.HasField("error"):
+                raise ServerError(reply.error.code, reply.error.text)
+            if reply.WhichOneof("body") != expected:
+                raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE,
+                                         f"expected {expected}, got {reply.WhichOneof('body')}")
+            return reply
+
+    def config(self, sonar: str = "") -> pb.SonarConfig:
+        m = pb.Envelope()
+        m.get_config.sonar = sonar
+        return self._request(m, "sonar_config").sonar_config
+
+    def configure(self, sonar: str = "", **fields) -> pb.SonarConfig:
+        """Set some fields of a sonar's config (names of SonarConfig, SI units); returns the config in force."""
+        m = pb.Envelope()
+        m.set_config.config.name = sonar
+        for key, value in fields.items():
+            if key == "mount":
+                m.set_config.config.mount.CopyFrom(value if isinstance(value, pb.Pose3) else pose3(*value))
+            elif key == "dtype" and isinstance(value, str):
+                m.set_config.config.dtype = pb.DataType.Value(f"DATA_TYPE_{value.upper()}")
+            else:
+                setattr(m.set_config.config, key, value)
+        return self._request(m, "sonar_config").sonar_config
+
+    def set_pose(self, position: Sequence[float] = (0, 0, 0), rpy: Sequence[float] = (0, 0, 0),
+                 stamp: float = 0.0, vehicle: pb.Pose3 | None = None) -> None:
+        """The vehicle's pose in the world (ENU), for every sonar on it."""
+        m = pb.Envelope()
+        m.pose.stamp = stamp
+        m.pose.vehicle.CopyFrom(vehicle if vehicle is not None else pose3(position, rpy))
+        self.send(m)
+
+    def ping(self, sonar: str = "", position: Sequence[float] | None = None, rpy: Sequence[float] = (0, 0, 0),
+             stamp: float = 0.0) -> Frame:
+        """Lockstep: render one ping now (at `position`/`rpy`, or the last pose) and return it."""
+        m = pb.Envelope()
+        m.ping_request.sonar = sonar
+        m.ping_request.stamp = stamp
+        if position is not None:
+            m.ping_request.vehicle.CopyFrom(pose3(position, rpy))
+        return decode_frame(self._request(m, "sonar_frame").sonar_frame)
+
+    def subscribe(self, sonar: str = "", mode: str = "realtime", rate: float = 0.0) -> None:
+        """Stream frames: 'realtime' at the ping rate, or 'fast'; at most `rate` Hz if given."""
+        m = pb.Envelope()
+        m.subscribe.sonar = sonar
+        m.subscribe.mode = pb.StreamMode.Value(f"STREAM_MODE_{mode.upper()}")
+        m.subscribe.rate = rate
+        self.send(m)
+
+    def unsubscribe(self, sonar: str = "") -> None:
+        m = pb.Envelope()
+        m.unsubscribe.sonar = sonar
+        self.send(m)
+
+    def frame_messages(self) -> Iterator[pb.SonarFrame]:
+        """Subscribed frames as messages, as they arrive."""
+        while True:
+            e = self._streamed.popleft() if self._streamed else self.receive()
+            if e.HasField("sonar_frame"):
+                yield e.sonar_frame
+            elif e.HasField("error"):
+                raise ServerError(e.error.code, e.error.text)
+
+    def frames(self) -> Iterator[Frame]:
+        """Subscribed frames, decoded, as they arrive."""
+        for m in self.frame_messages():
+            yield decode_frame(m)
+
+    def stats(self) -> pb.Stats:
+        m = pb.Envelope()
+        m.get_stats.SetInParent()
+        return self._request(m, "stats").stats

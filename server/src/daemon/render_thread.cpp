@@ -1,0 +1,201 @@
+#include "daemon/render_thread.hpp"
+
+#include <chrono>
+#include <iostream>
+
+#include "heads/native/native_codec.hpp"
+#include "sonarsim_protocol/framing.hpp"
+
+namespace sonarsim::daemon {
+
+using Clock = std::chrono::steady_clock;
+
+RenderThread::RenderThread(const RunConfig& config, const scene::Scene& scene, Sink sink)
+    : config_(config), scene_(scene), sink_(std::move(sink)), vehicle_(config.vehiclePose) {
+    for (const auto& spec : config.sonars) sonars_.push_back(Sonar{spec, nullptr, 0, {}, {}});
+    std::promise<void> ready;
+    auto started = ready.get_future();
+    thread_ = std::thread([this, &ready] { run(ready); });
+    try {
+        started.get();
+    } catch (...) {
+        thread_.join();
+        throw;
+    }
+}
+
+RenderThread::~RenderThread() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+void RenderThread::setVehicle(const Pose& vehicle, double stamp) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    vehicle_ = vehicle;
+    stamp_ = stamp;
+}
+
+void RenderThread::setDemand(std::size_t sonar, Demand demand) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        sonars_.at(sonar).demand = demand;
+    }
+    wake_.notify_all();
+}
+
+void RenderThread::requestPing(std::uint64_t session, std::uint64_t requestId, std::size_t sonar,
+                               std::optional<Pose> vehicle, double stamp) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        // The pose is the one in force when the request arrived, not when it renders.
+        jobs_.push_back(Job{Job::Kind::Ping, session, requestId, sonar, vehicle.value_or(vehicle_), stamp, {}});
+    }
+    wake_.notify_all();
+}
+
+void RenderThread::configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar,
+                             const SonarSpec& spec) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        jobs_.push_back(Job{Job::Kind::Configure, session, requestId, sonar, std::nullopt, 0.0, spec});
+    }
+    wake_.notify_all();
+}
+
+Delivery RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, std::uint64_t requestId) {
+    Sonar& s = sonars_[index];
+    Delivery d;
+    d.sonar = index;
+    sonar::SonarFrame frame = s.pipeline->ping(vehicle * s.spec.mount, stamp, &d.timings);
+    // The count is the sonar's, across reconfigurations that rebuild its pipeline.
+    frame.pingNumber = s.pings++;
+    const auto t0 = Clock::now();
+    protocol::v1::Envelope envelope;
+    envelope.set_request_id(requestId);
+    *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, s.spec);
+    d.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
+    d.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return d;
+}
+
+void RenderThread::apply(const Job& job) {
+    Sonar& s = sonars_[job.sonar];
+    Delivery d;
+    d.sonar = job.sonar;
+    d.session = job.session;
+    d.requestId = job.requestId;
+    d.kind = Delivery::Kind::ConfigApplied;
+    if (job.spec.fls != s.spec.fls) {
+        // One pipeline at a time on the context: the old one goes first.
+        s.pipeline.reset();
+        try {
+            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
+        } catch (const std::exception& e) {
+            d.kind = Delivery::Kind::ConfigFailed;
+            d.error = std::string("cannot apply the config of '") + s.spec.name + "': " + e.what() +
+                      "; the previous config stays";
+            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
+        }
+    }
+    if (d.kind == Delivery::Kind::ConfigApplied) s.spec = job.spec;
+    d.spec = s.spec;
+    sink_(std::move(d));
+}
+
+void RenderThread::run(std::promise<void>& ready) {
+    try {
+        context_ = gl::createContext(config_.backend);
+        contextInfo_ = context_->info();
+        for (auto& s : sonars_) s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
+    } catch (...) {
+        sonars_.clear();
+        context_.reset();
+        ready.set_exception(std::current_exception());
+        return;
+    }
+    ready.set_value();
+
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+        if (!jobs_.empty()) {
+            const Job job = std::move(jobs_.front());
+            jobs_.pop_front();
+            const Pose vehicle = *job.vehicle;
+            lock.unlock();
+            if (job.kind == Job::Kind::Configure) {
+                apply(job);
+            } else {
+                Delivery d;
+                try {
+                    d = render(job.sonar, vehicle, job.stamp, job.requestId);
+                    d.kind = Delivery::Kind::LockstepFrame;
+                } catch (const std::exception& e) {
+                    d.kind = Delivery::Kind::PingFailed;
+                    d.error = std::string("rendering failed: ") + e.what();
+                }
+                d.sonar = job.sonar;
+                d.session = job.session;
+                d.requestId = job.requestId;
+                sink_(std::move(d));
+            }
+            lock.lock();
+            continue;
+        }
+        // The streaming sonar that is due first; fast ones are always due,
+        // the one that pinged longest ago first.
+        const auto now = Clock::now();
+        std::optional<std::size_t> next;
+        Clock::time_point due = Clock::time_point::max();
+        for (std::size_t i = 0; i < sonars_.size(); ++i) {
+            const auto& s = sonars_[i];
+            if (!s.demand.fast && s.demand.rate <= 0.0) continue;
+            const auto at = s.demand.fast ? s.lastPing
+                                          : s.lastPing + std::chrono::duration_cast<Clock::duration>(
+                                                             std::chrono::duration<double>(1.0 / s.demand.rate));
+            if (at < due) {
+                due = at;
+                next = i;
+            }
+        }
+        if (!next) {
+            wake_.wait(lock);
+            continue;
+        }
+        if (due > now) {
+            wake_.wait_until(lock, due);
+            continue;
+        }
+        Sonar& s = sonars_[*next];
+        // A clock that fell behind restarts from now rather than bursting.
+        const auto period = s.demand.fast ? Clock::duration::zero()
+                                          : std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(1.0 / s.demand.rate));
+        s.lastPing = (now - due > period) ? now : due;
+        if (s.demand.fast) s.lastPing = now;
+        const Pose vehicle = vehicle_;
+        const double stamp = stamp_;
+        lock.unlock();
+        Delivery d;
+        try {
+            d = render(*next, vehicle, stamp, 0);
+            d.kind = Delivery::Kind::StreamFrame;
+        } catch (const std::exception& e) {
+            std::cerr << "sonarsimd: " << s.spec.name << ": rendering failed: " << e.what() << "\n";
+            d.kind = Delivery::Kind::StreamFailed;
+            d.sonar = *next;
+            d.error = std::string("rendering failed: ") + e.what();
+        }
+        sink_(std::move(d));
+        lock.lock();
+    }
+    // GL objects go before the context.
+    lock.unlock();
+    for (auto& s : sonars_) s.pipeline.reset();
+    context_.reset();
+}
+
+}  // namespace sonarsim::daemon

@@ -1,0 +1,103 @@
+// The one thread that owns the GL context: it renders every sonar, in
+// lockstep when asked and on each sonar's ping clock while anyone streams.
+// Other threads talk to it only through the calls below, which never wait
+// for a render; finished frames leave through the sink, on this thread.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon/fls_pipeline.hpp"
+#include "daemon/run_config.hpp"
+#include "gl/headless_context.hpp"
+#include "scene/sdf_world.hpp"
+
+namespace sonarsim::daemon {
+
+// What the render thread hands out, frame or reply. The frame bytes are the
+// whole native frame (TCP framing) of an Envelope, shared by every receiver.
+struct Delivery {
+    enum class Kind { StreamFrame, LockstepFrame, ConfigApplied, StreamFailed, PingFailed, ConfigFailed };
+    Kind kind = Kind::StreamFrame;
+    std::size_t sonar = 0;
+    std::uint64_t session = 0;    // the requester; 0 for stream frames
+    std::uint64_t requestId = 0;
+    std::shared_ptr<const std::string> frame;  // Stream/LockstepFrame
+    SonarSpec spec;                            // ConfigApplied: the config now in force
+    std::string error;                         // *Failed
+    StageTimings timings;
+    double encodeMs = 0.0;
+};
+
+// How often each sonar must ping for its subscribers.
+struct Demand {
+    bool fast = false;  // as fast as possible
+    double rate = 0.0;  // Hz, realtime; 0 = nobody streams
+};
+
+class RenderThread {
+public:
+    using Sink = std::function<void(Delivery)>;
+
+    // Starts the thread, which creates the GL context and the pipelines;
+    // returns once they exist. Throws what creating them threw.
+    RenderThread(const RunConfig& config, const scene::Scene& scene, Sink sink);
+    ~RenderThread();
+
+    const gl::ContextInfo& contextInfo() const { return contextInfo_; }
+
+    void setVehicle(const Pose& vehicle, double stamp);
+    void setDemand(std::size_t sonar, Demand demand);
+    // Lockstep: render now, in order; `vehicle` unset means the last pose.
+    void requestPing(std::uint64_t session, std::uint64_t requestId, std::size_t sonar,
+                     std::optional<Pose> vehicle, double stamp);
+    // Takes effect after the requests queued before it.
+    void configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, const SonarSpec& spec);
+
+private:
+    struct Job {
+        enum class Kind { Ping, Configure } kind;
+        std::uint64_t session, requestId;
+        std::size_t sonar;
+        std::optional<Pose> vehicle;
+        double stamp;
+        SonarSpec spec;
+    };
+    struct Sonar {
+        SonarSpec spec;
+        std::unique_ptr<FlsPipeline> pipeline;
+        std::uint64_t pings = 0;
+        Demand demand;
+        std::chrono::steady_clock::time_point lastPing{};
+    };
+
+    void run(std::promise<void>& ready);
+    Delivery render(std::size_t sonar, const Pose& vehicle, double stamp, std::uint64_t requestId);
+    void apply(const Job& job);
+
+    const RunConfig& config_;
+    const scene::Scene& scene_;
+    Sink sink_;
+    std::unique_ptr<gl::HeadlessContext> context_;
+    gl::ContextInfo contextInfo_;
+
+    std::mutex mutex_;  // guards what follows
+    std::condition_variable wake_;
+    std::deque<Job> jobs_;
+    std::vector<Sonar> sonars_;
+    Pose vehicle_;
+    double stamp_ = 0.0;
+    bool stop_ = false;
+
+    std::thread thread_;
+};
+
+}  // namespace sonarsim::daemon

@@ -1,0 +1,59 @@
+// The daemon's hub on the io_context's thread: its sessions, the sonars'
+// configs, subscriptions and stats. It answers each native message and
+// hands rendering to the RenderThread.
+#pragma once
+
+#include <asio.hpp>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "daemon/render_thread.hpp"
+#include "daemon/run_config.hpp"
+#include "daemon/session.hpp"
+#include "io/byte_channel.hpp"
+
+namespace sonarsim::daemon {
+
+class Server {
+public:
+    // At most this many lockstep pings queued per client; more are BUSY.
+    static constexpr int kMaxPingsInFlight = 8;
+
+    Server(asio::io_context& io, const RunConfig& config, std::string glRenderer);
+    void attach(RenderThread& renderer) { renderer_ = &renderer; }
+
+    asio::io_context& io() { return io_; }
+    void accept(std::unique_ptr<io::ByteChannel> channel);
+    void handle(Session& session, const v1::Envelope& message);
+    void deliver(Delivery delivery);
+    void remove(std::uint64_t session);
+    void countDrop() { ++framesDropped_; }
+
+private:
+    struct SonarState {
+        SonarSpec spec;
+        std::uint64_t pings = 0;
+        v1::StageTimes last, sum;
+    };
+
+    // The sonar a message names; "" is the first. Null after an Error.
+    std::optional<std::size_t> sonarNamed(Session& session, std::uint64_t requestId, const std::string& name);
+    void updateDemand(std::size_t sonar);
+    v1::Envelope serverInfo() const;
+    v1::Envelope stats() const;
+    void streamFrame(const Delivery& d);
+
+    asio::io_context& io_;
+    const RunConfig& config_;
+    std::string glRenderer_;
+    RenderThread* renderer_ = nullptr;
+    std::vector<SonarState> sonars_;
+    std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
+    std::uint64_t nextSession_ = 1, connections_ = 0, framesDropped_ = 0;
+    std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace sonarsim::daemon

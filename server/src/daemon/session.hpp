@@ -1,0 +1,81 @@
+// One client of the native protocol on one byte channel: decodes its frames,
+// hands its messages to the Server and queues what goes back, all on the
+// io_context's thread.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "io/byte_channel.hpp"
+#include "sonarsim_protocol/framing.hpp"
+
+namespace sonarsim::daemon {
+
+namespace v1 = ::sonarsim::v1;
+class Server;
+
+struct Subscription {
+    v1::StreamMode mode = v1::STREAM_MODE_REALTIME;
+    double rate = 0.0;  // Hz; 0 = as the sonar pings
+    std::chrono::steady_clock::time_point next{};
+};
+
+struct SessionCounters {
+    std::uint64_t framesSent = 0, framesDropped = 0, bytesSent = 0, errors = 0;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+public:
+    // Replies that a client leaves unread past this many bytes end its
+    // session: stream frames are dropped instead, but replies never are.
+    static constexpr std::size_t kMaxQueuedBytes = 512u << 20;
+
+    Session(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, Server& server, int queueDepth);
+    void start();
+
+    std::uint64_t id() const { return id_; }
+    std::string peer() const { return channel_->peer(); }
+    const SessionCounters& counters() const { return counters_; }
+
+    void send(const v1::Envelope& message);
+    void sendError(std::uint64_t requestId, v1::ErrorCode code, const std::string& text);
+    // A whole TCP-framed Envelope; a stream frame may be dropped if the
+    // client is behind, a reply never is.
+    void sendFrame(std::shared_ptr<const std::string> frame, bool stream);
+    // Stops reading, sends what is queued, then closes.
+    void closeAfterFlush();
+
+    std::map<std::size_t, Subscription> subscriptions;
+    int pingsInFlight = 0;
+
+private:
+    struct Out {
+        std::shared_ptr<const std::string> bytes;
+        bool stream;      // droppable
+        bool sonarFrame;  // counted in framesSent
+    };
+    void enqueue(std::shared_ptr<const std::string> bytes, bool stream, bool sonarFrame);
+    void read();
+    void onBytes(const char* data, std::size_t size);
+    void write();
+    void end();
+
+    std::uint64_t id_;
+    std::unique_ptr<io::ByteChannel> channel_;
+    Server& server_;
+    std::size_t queueDepth_;
+    protocol::StreamDecoder streamDecoder_{protocol::kServerMaxPayload};
+    protocol::SerialDecoder lineDecoder_{protocol::kServerMaxPayload};
+    std::array<char, 64 * 1024> readBuffer_{};
+    std::deque<Out> queue_;  // the front is being written while writing_
+    std::size_t queuedBytes_ = 0;
+    bool writing_ = false, closing_ = false, ended_ = false;
+    SessionCounters counters_;
+    asio::steady_timer timer_;  // retry on a line; flush deadline when closing
+};
+
+}  // namespace sonarsim::daemon

@@ -1,0 +1,163 @@
+#include "heads/native/native_codec.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "acoustics/decibels.hpp"
+
+namespace sonarsim::heads::native {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the wire is little-endian; add byte swapping");
+
+v1::Pose3 toMessage(const Pose& pose) {
+    v1::Pose3 m;
+    m.mutable_position()->set_x(pose.Pos().X());
+    m.mutable_position()->set_y(pose.Pos().Y());
+    m.mutable_position()->set_z(pose.Pos().Z());
+    m.mutable_orientation()->set_w(pose.Rot().W());
+    m.mutable_orientation()->set_x(pose.Rot().X());
+    m.mutable_orientation()->set_y(pose.Rot().Y());
+    m.mutable_orientation()->set_z(pose.Rot().Z());
+    return m;
+}
+
+Pose fromMessage(const v1::Pose3& m, const std::string& field) {
+    const auto& p = m.position();
+    const auto& q = m.orientation();
+    for (const double v : {p.x(), p.y(), p.z()})
+        if (!std::isfinite(v))
+            throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE, field + ".position: must be finite (got NaN or infinity)");
+    for (const double v : {q.w(), q.x(), q.y(), q.z()})
+        if (!std::isfinite(v))
+            throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE,
+                                 field + ".orientation: must be finite (got NaN or infinity)");
+    const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+    if (std::abs(norm - 1.0) > 1e-6)
+        throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE,
+                             field + ".orientation: quaternion norm is " + std::to_string(norm) +
+                                 ", not 1 (send w = 1 for no rotation)");
+    return Pose(Vec3(p.x(), p.y(), p.z()), Quat(q.w() / norm, q.x() / norm, q.y() / norm, q.z() / norm));
+}
+
+v1::DataType toMessage(sonar::SampleType type) {
+    switch (type) {
+        case sonar::SampleType::F32: return v1::DATA_TYPE_F32;
+        case sonar::SampleType::U16: return v1::DATA_TYPE_U16;
+        case sonar::SampleType::U8: return v1::DATA_TYPE_U8;
+    }
+    return v1::DATA_TYPE_UNSPECIFIED;
+}
+
+v1::SonarConfig toMessage(const sonar::SonarSpec& spec) {
+    const auto& c = spec.fls;
+    v1::SonarConfig m;
+    m.set_name(spec.name);
+    m.set_type(v1::SONAR_TYPE_FLS);
+    *m.mutable_mount() = toMessage(spec.mount);
+    m.set_fov(c.fovHorizontal);
+    m.set_aperture(c.apertureVertical);
+    m.set_beams(std::uint32_t(c.beams));
+    m.set_bins(std::uint32_t(c.bins));
+    m.set_min_range(c.minRange);
+    m.set_max_range(c.maxRange);
+    m.set_sound_speed(c.soundSpeed);
+    m.set_frequency(c.frequency);
+    m.set_gain_db(c.gainDb);
+    m.set_seed(c.seed);
+    m.set_max_ping_rate(c.maxPingRate);
+    m.set_dtype(toMessage(c.sampleType));
+    m.set_db_min(c.dbMin);
+    m.set_db_max(c.dbMax);
+    return m;
+}
+
+sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarConfig& u) {
+    sonar::SonarSpec s = current;
+    auto& c = s.fls;
+    if (u.type() != v1::SONAR_TYPE_UNSPECIFIED && u.type() != v1::SONAR_TYPE_FLS)
+        throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, "type: a sonar's type cannot be changed");
+    if (u.has_mount()) s.mount = fromMessage(u.mount(), "mount");
+    // Counts arrive as uint32; beyond int they are out of range anyway.
+    const auto count = [](std::uint32_t v) { return int(std::min<std::uint32_t>(v, std::numeric_limits<int>::max())); };
+    if (u.has_fov()) c.fovHorizontal = u.fov();
+    if (u.has_aperture()) c.apertureVertical = u.aperture();
+    if (u.has_beams()) c.beams = count(u.beams());
+    if (u.has_bins()) c.bins = count(u.bins());
+    if (u.has_min_range()) c.minRange = u.min_range();
+    if (u.has_max_range()) c.maxRange = u.max_range();
+    if (u.has_sound_speed()) c.soundSpeed = u.sound_speed();
+    if (u.has_frequency()) c.frequency = u.frequency();
+    if (u.has_gain_db()) c.gainDb = u.gain_db();
+    if (u.has_seed()) c.seed = u.seed();
+    if (u.has_max_ping_rate()) c.maxPingRate = u.max_ping_rate();
+    if (u.has_dtype()) {
+        switch (u.dtype()) {
+            case v1::DATA_TYPE_F32: c.sampleType = sonar::SampleType::F32; break;
+            case v1::DATA_TYPE_U16: c.sampleType = sonar::SampleType::U16; break;
+            case v1::DATA_TYPE_U8: c.sampleType = sonar::SampleType::U8; break;
+            default:
+                throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG,
+                                     "dtype: " + std::to_string(int(u.dtype())) + " is not f32, u16 or u8");
+        }
+    }
+    if (u.has_db_min()) c.dbMin = u.db_min();
+    if (u.has_db_max()) c.dbMax = u.db_max();
+    try {
+        sonar::validate(c);
+    } catch (const sonar::ConfigError& e) {
+        throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, e.what());
+    }
+    return s;
+}
+
+std::string encodeSamples(const std::vector<float>& energy, sonar::SampleType type, double dbMin, double dbMax) {
+    if (type == sonar::SampleType::F32) {
+        std::string out(energy.size() * sizeof(float), '\0');
+        std::memcpy(out.data(), energy.data(), out.size());
+        return out;
+    }
+    const bool wide = type == sonar::SampleType::U16;
+    const double top = wide ? 65535.0 : 255.0;
+    const double scale = top / (dbMax - dbMin);
+    std::string out(energy.size() * (wide ? 2 : 1), '\0');
+    for (std::size_t i = 0; i < energy.size(); ++i) {
+        const double e = energy[i];
+        const double code =
+            e > 0.0 ? std::clamp(std::round((acoustics::powerRatioToDb(e) - dbMin) * scale), 0.0, top) : 0.0;
+        const auto v = std::uint16_t(code);
+        if (wide) {
+            out[2 * i] = char(v & 0xFF);
+            out[2 * i + 1] = char(v >> 8);
+        } else {
+            out[i] = char(v);
+        }
+    }
+    return out;
+}
+
+v1::SonarFrame toMessage(const sonar::SonarFrame& f, const sonar::SonarSpec& spec) {
+    const auto& c = spec.fls;
+    v1::SonarFrame m;
+    m.set_sonar(spec.name);
+    m.set_ping_number(f.pingNumber);
+    m.set_stamp(f.timestamp);
+    *m.mutable_sonar_pose() = toMessage(f.sonarPose);
+    m.set_frequency(f.frequency);
+    m.set_sound_speed(f.soundSpeed);
+    m.mutable_tx_beamwidths()->Resize(int(f.beams()), float(f.aperture));
+    m.mutable_rx_beamwidths()->Resize(int(f.beams()), float(f.beamWidth));
+    m.mutable_beam_azimuths()->Add(f.beamAzimuths.begin(), f.beamAzimuths.end());
+    m.mutable_beam_elevations()->Resize(int(f.beams()), 0.0f);
+    m.mutable_ranges()->Add(f.binRanges.begin(), f.binRanges.end());
+    m.set_bin_length(f.binLength);
+    m.set_beams(std::uint32_t(f.beams()));
+    m.set_bins(std::uint32_t(f.bins()));
+    m.set_dtype(toMessage(c.sampleType));
+    m.set_db_min(c.dbMin);
+    m.set_db_max(c.dbMax);
+    m.set_data(encodeSamples(f.data, c.sampleType, c.dbMin, c.dbMax));
+    return m;
+}
+
+}  // namespace sonarsim::heads::native

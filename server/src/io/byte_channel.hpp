@@ -1,0 +1,52 @@
+// Bytes in, bytes out: what a session needs of a transport, and nothing of
+// messages. Every call and callback runs on the io_context's thread.
+#pragma once
+
+#include <asio.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace sonarsim::io {
+
+class ByteChannel {
+public:
+    using Handler = std::function<void(const std::error_code&, std::size_t)>;
+    virtual ~ByteChannel() = default;
+    virtual void asyncReadSome(asio::mutable_buffer buffer, Handler handler) = 0;
+    // Writes the whole buffer, which must outlive the call.
+    virtual void asyncWrite(asio::const_buffer buffer, Handler handler) = 0;
+    virtual void close() = 0;
+    virtual std::string peer() const = 0;
+    // A line (serial, pty) has no connection: it carries COBS frames, and
+    // a read error on it is a pause, not an end.
+    virtual bool isLine() const = 0;
+};
+
+// Any Asio stream: tcp::socket, serial_port, posix::stream_descriptor.
+template <typename Stream>
+class AsioChannel final : public ByteChannel {
+public:
+    AsioChannel(Stream stream, std::string peer, bool line)
+        : stream_(std::move(stream)), peer_(std::move(peer)), line_(line) {}
+    void asyncReadSome(asio::mutable_buffer buffer, Handler handler) override {
+        stream_.async_read_some(buffer, std::move(handler));
+    }
+    void asyncWrite(asio::const_buffer buffer, Handler handler) override {
+        asio::async_write(stream_, buffer, std::move(handler));
+    }
+    void close() override {
+        std::error_code ignored;
+        stream_.close(ignored);
+    }
+    std::string peer() const override { return peer_; }
+    bool isLine() const override { return line_; }
+
+private:
+    Stream stream_;
+    std::string peer_;
+    bool line_;
+};
+
+}  // namespace sonarsim::io

@@ -1,0 +1,129 @@
+#include "io/listeners.hpp"
+
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+namespace sonarsim::io {
+
+namespace {
+
+class TcpListener final : public Listener {
+public:
+    TcpListener(asio::io_context& io, const Endpoint& e, ChannelHandler onChannel)
+        : acceptor_(io), onChannel_(std::move(onChannel)) {
+        const asio::ip::tcp::endpoint at(asio::ip::make_address(e.host), e.port);
+        std::error_code ec;
+        acceptor_.open(at.protocol(), ec);
+        if (!ec) acceptor_.set_option(asio::ip::tcp::acceptor::reuse_address(true), ec);
+        if (!ec) acceptor_.bind(at, ec);
+        if (!ec) acceptor_.listen(asio::socket_base::max_listen_connections, ec);
+        if (ec) throw TransportError(toString(e) + ": " + ec.message());
+        accept();
+    }
+    std::string address() const override {
+        const auto at = acceptor_.local_endpoint();
+        const auto host = at.address().to_string();
+        return "tcp://" + (at.address().is_v6() ? "[" + host + "]" : host) + ":" + std::to_string(at.port());
+    }
+
+private:
+    void accept() {
+        acceptor_.async_accept([this](const std::error_code& ec, asio::ip::tcp::socket socket) {
+            if (ec == asio::error::operation_aborted) return;
+            if (!ec) {
+                std::error_code ignored;
+                socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+                const auto remote = socket.remote_endpoint(ignored);
+                const std::string peer = "tcp://" + remote.address().to_string() + ":" + std::to_string(remote.port());
+                onChannel_(std::make_unique<AsioChannel<asio::ip::tcp::socket>>(std::move(socket), peer, false));
+            }
+            accept();  // a failed accept (out of descriptors, ...) must not stop the listener
+        });
+    }
+    asio::ip::tcp::acceptor acceptor_;
+    ChannelHandler onChannel_;
+};
+
+class SerialListener final : public Listener {
+public:
+    SerialListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel) : address_(toString(e)) {
+        asio::serial_port port(io);
+        std::error_code ec;
+        port.open(e.path, ec);
+        if (!ec) port.set_option(asio::serial_port::baud_rate(e.baud), ec);
+        if (!ec) port.set_option(asio::serial_port::character_size(8), ec);
+        if (!ec) port.set_option(asio::serial_port::parity(asio::serial_port::parity::none), ec);
+        if (!ec) port.set_option(asio::serial_port::stop_bits(asio::serial_port::stop_bits::one), ec);
+        if (!ec) port.set_option(asio::serial_port::flow_control(asio::serial_port::flow_control::none), ec);
+        if (ec) throw TransportError(address_ + ": " + ec.message());
+        onChannel(std::make_unique<AsioChannel<asio::serial_port>>(std::move(port), address_, true));
+    }
+    std::string address() const override { return address_; }
+
+private:
+    std::string address_;
+};
+
+// A new pseudo-terminal whose slave is linked at the endpoint's path, so a
+// client opens it as it would a serial port.
+class PtyListener final : public Listener {
+public:
+    PtyListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel) : link_(e.path) {
+        const int master = posix_openpt(O_RDWR | O_NOCTTY);
+        if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0) {
+            const std::string why = std::strerror(errno);
+            if (master >= 0) ::close(master);
+            throw TransportError("pty://" + link_ + ": cannot open a pseudo-terminal: " + why);
+        }
+        slaveName_ = ptsname(master);
+        // Holding the slave open keeps the master readable while no client
+        // has it open (reads would fail with EIO), and sets it raw once.
+        slave_ = ::open(slaveName_.c_str(), O_RDWR | O_NOCTTY);
+        termios t{};
+        if (slave_ < 0 || tcgetattr(slave_, &t) != 0) {
+            ::close(master);
+            throw TransportError("pty://" + link_ + ": cannot open " + slaveName_);
+        }
+        cfmakeraw(&t);
+        tcsetattr(slave_, TCSANOW, &t);
+        std::error_code ec;
+        std::filesystem::remove(link_, ec);
+        std::filesystem::create_symlink(slaveName_, link_, ec);
+        if (ec) {
+            ::close(master);
+            ::close(slave_);
+            throw TransportError("pty://" + link_ + ": cannot link " + slaveName_ + " there: " + ec.message());
+        }
+        onChannel(std::make_unique<AsioChannel<asio::posix::stream_descriptor>>(
+            asio::posix::stream_descriptor(io, master), "pty://" + link_, true));
+    }
+    ~PtyListener() override {
+        std::error_code ignored;
+        std::filesystem::remove(link_, ignored);
+        ::close(slave_);
+    }
+    std::string address() const override { return "pty://" + link_ + " (" + slaveName_ + ")"; }
+
+private:
+    std::string link_, slaveName_;
+    int slave_ = -1;
+};
+
+}  // namespace
+
+std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel) {
+    switch (endpoint.kind) {
+        case Endpoint::Kind::Tcp: return std::make_unique<TcpListener>(io, endpoint, std::move(onChannel));
+        case Endpoint::Kind::Serial: return std::make_unique<SerialListener>(io, endpoint, onChannel);
+        case Endpoint::Kind::Pty: return std::make_unique<PtyListener>(io, endpoint, onChannel);
+    }
+    throw TransportError("unknown endpoint kind");
+}
+
+}  // namespace sonarsim::io
