@@ -5,6 +5,7 @@ import os
 import socket
 import struct
 import time
+import tty
 import urllib.parse
 
 import crc32c
@@ -353,8 +354,12 @@ def test_the_native_protocol_over_a_pseudo_terminal(daemon, tmp_path):
 
 def test_the_native_protocol_on_a_serial_device(daemon):
     master, slave = os.openpty()
+    tty.setraw(slave)  # as a serial device is: no echo, no line editing
     name = os.ttyname(slave)
     daemon("--listen", f"serial://{name}?baud=230400")
+    deadline = time.monotonic() + 10  # the port opens just after the TCP listener the fixture waits for
+    while f"listening on serial://{name}" not in daemon.output() and time.monotonic() < deadline:
+        time.sleep(0.05)
     decoder = wire.SerialDecoder()
     os.write(master, wire.encode_serial_frame(hello()))
     deadline = time.monotonic() + 20

@@ -1,14 +1,12 @@
 """The `sonarsim` command (view, record, replay, info) and its helpers, against the real daemon over TCP."""
 
 import math
-import shutil
 import signal
 import socket
 import struct
 import subprocess
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import crc32c

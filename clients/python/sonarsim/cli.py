@@ -25,7 +25,7 @@ from typing import Iterator
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame
+from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame, ping_rate
 
 PROG = "sonarsim"
 
@@ -97,15 +97,6 @@ def _terminate_as_interrupt() -> None:
         signal.signal(signal.SIGTERM, handler)
 
 
-def _ping_rate(config: pb.SonarConfig) -> float:
-    rate = math.inf
-    if config.HasField("max_ping_rate") and config.max_ping_rate > 0:
-        rate = config.max_ping_rate
-    if config.HasField("sound_speed") and config.HasField("max_range") and config.max_range > 0:
-        rate = min(rate, config.sound_speed / (2 * config.max_range))
-    return rate if math.isfinite(rate) else 15.0
-
-
 def _config_of(info: pb.ServerInfo, sonar: str) -> pb.SonarConfig | None:
     for c in info.sonars:
         if c.name == sonar or not sonar:
@@ -152,7 +143,7 @@ def _view(args) -> int:
         messages = client.frame_messages()
         source = args.url
     config = _config_of(info, sonar)
-    fps = args.fps or (_ping_rate(config) if config is not None else 15.0)
+    fps = args.fps or (ping_rate(config) if config is not None else 15.0)
 
     writer = None
     size = None
@@ -280,7 +271,7 @@ def _describe_sonar(c: pb.SonarConfig) -> list[str]:
         f"  field of view {math.degrees(c.fov):g} deg, aperture {math.degrees(c.aperture):g} deg",
         f"  range {c.min_range:g} to {c.max_range:g} m, sound speed {c.sound_speed:g} m/s",
         f"  frequency {c.frequency / 1e3:g} kHz, gain {c.gain_db:g} dB, seed {c.seed}",
-        f"  ping rate {_ping_rate(c):g} Hz (max {c.max_ping_rate:g} Hz)",
+        f"  ping rate {ping_rate(c):g} Hz (max {c.max_ping_rate:g} Hz)",
         f"  data {dtype}" + (f" over {c.db_min:g} to {c.db_max:g} dB" if c.dtype != pb.DATA_TYPE_F32 else
                              f" (u8/u16 would span {c.db_min:g} to {c.db_max:g} dB)"),
         f"  mount x {p.x:g} y {p.y:g} z {p.z:g} m, roll {r:.4g} pitch {pt:.4g} yaw {y:.4g} deg",

@@ -49,6 +49,11 @@ def pose3(position: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0
     return m
 
 
+def ping_rate(config: pb.SonarConfig) -> float:
+    """Pings a second in realtime mode: one round trip to max_range, capped by max_ping_rate."""
+    return min(config.max_ping_rate, config.sound_speed / (2 * config.max_range))
+
+
 def decode_frame(m: pb.SonarFrame) -> Frame:
     """A SonarFrame message as a Frame; u8/u16 codes are turned back into energy."""
     shape = (m.beams, m.bins)

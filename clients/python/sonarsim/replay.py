@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
+from sonarsim.client import ping_rate
 from sonarsim.recording import iter_frames
 
 PACES = ("recorded", "fast")
@@ -70,15 +71,6 @@ class _Subscription:
     rate: float
     stop: threading.Event = field(default_factory=threading.Event)
     thread: threading.Thread | None = None
-
-
-def _ping_period(config: pb.SonarConfig) -> float:
-    rate = math.inf
-    if config.HasField("max_ping_rate") and config.max_ping_rate > 0:
-        rate = config.max_ping_rate
-    if config.HasField("sound_speed") and config.HasField("max_range") and config.max_range > 0:
-        rate = min(rate, config.sound_speed / (2 * config.max_range))
-    return 1.0 / rate if math.isfinite(rate) and rate > 0 else 1.0 / 15.0
 
 
 def _parse_listen(listen: str) -> tuple[str, int]:
@@ -284,7 +276,7 @@ class _Connection:
         frames = self.replay.frames.get(sub.sonar, [])
         if not frames:
             return
-        period = _ping_period(self.replay.configs[sub.sonar])
+        period = 1.0 / ping_rate(self.replay.configs[sub.sonar])
         due = time.monotonic()
         i = 0
         first = True
@@ -438,7 +430,7 @@ class ReplayServer:
                 s.pings = self._served_count.get(name, 0)
                 s.last.SetInParent()
                 s.mean.SetInParent()
-                s.ping_rate = 1.0 / _ping_period(self.configs[name])
+                s.ping_rate = ping_rate(self.configs[name])
             for cid, c in sorted(self._connections.items()):
                 cs = st.clients.add()
                 cs.id = cid

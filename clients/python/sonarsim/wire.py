@@ -103,15 +103,17 @@ def parse_envelope(payload: bytes) -> pb.Envelope:
     return message
 
 
-class StreamDecoder:
-    """Splits a byte stream (TCP) into payloads; after a ProtocolError the stream is lost."""
-
+class _Decoder:
     def __init__(self, max_payload: int = CLIENT_MAX_PAYLOAD):
         self.max_payload = max_payload
         self._buffer = bytearray()
 
     def feed(self, data: bytes) -> None:
         self._buffer += data
+
+
+class StreamDecoder(_Decoder):
+    """Splits a byte stream (TCP) into payloads; after a ProtocolError the stream is lost."""
 
     def next(self) -> bytes | None:
         if len(self._buffer) < HEADER.size:
@@ -130,15 +132,8 @@ class StreamDecoder:
         return payload
 
 
-class SerialDecoder:
+class SerialDecoder(_Decoder):
     """Splits a serial byte stream at zero bytes; a damaged frame costs only itself."""
-
-    def __init__(self, max_payload: int = CLIENT_MAX_PAYLOAD):
-        self.max_payload = max_payload
-        self._buffer = bytearray()
-
-    def feed(self, data: bytes) -> None:
-        self._buffer += data
 
     def next(self) -> bytes | None:
         while True:

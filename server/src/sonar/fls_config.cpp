@@ -1,6 +1,7 @@
 #include "sonar/fls_config.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace sonarsim::sonar {
@@ -8,7 +9,7 @@ namespace sonarsim::sonar {
 namespace {
 [[noreturn]] void fail(const std::string& field, const std::string& what, double got) {
     std::ostringstream os;
-    os << field << ": " << what << ", got " << got;
+    os << std::setprecision(10) << field << ": " << what << ", got " << got;
     throw ConfigError(os.str());
 }
 }  // namespace

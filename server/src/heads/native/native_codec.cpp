@@ -78,12 +78,17 @@ sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarCon
     if (u.type() != v1::SONAR_TYPE_UNSPECIFIED && u.type() != v1::SONAR_TYPE_FLS)
         throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, "type: a sonar's type cannot be changed");
     if (u.has_mount()) s.mount = fromMessage(u.mount(), "mount");
-    // Counts arrive as uint32; beyond int they are out of range anyway.
-    const auto count = [](std::uint32_t v) { return int(std::min<std::uint32_t>(v, std::numeric_limits<int>::max())); };
+    // Counts arrive as uint32; beyond int they would wrap, so they are refused here.
+    const auto count = [](std::uint32_t v, const char* field, int max) {
+        if (v > std::uint32_t(std::numeric_limits<int>::max()))
+            throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, std::string(field) + ": must be within [1, " +
+                                                                    std::to_string(max) + "], got " + std::to_string(v));
+        return int(v);
+    };
     if (u.has_fov()) c.fovHorizontal = u.fov();
     if (u.has_aperture()) c.apertureVertical = u.aperture();
-    if (u.has_beams()) c.beams = count(u.beams());
-    if (u.has_bins()) c.bins = count(u.bins());
+    if (u.has_beams()) c.beams = count(u.beams(), "beams", sonar::FlsLimits::kMaxBeams);
+    if (u.has_bins()) c.bins = count(u.bins(), "bins", sonar::FlsLimits::kMaxBins);
     if (u.has_min_range()) c.minRange = u.min_range();
     if (u.has_max_range()) c.maxRange = u.max_range();
     if (u.has_sound_speed()) c.soundSpeed = u.sound_speed();

@@ -1,0 +1,151 @@
+// The native head's pure codec, the listen URLs, and the CRC's two paths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "heads/native/native_codec.hpp"
+#include "io/endpoint.hpp"
+#include "sonarsim_protocol/framing.hpp"
+
+using namespace sonarsim;
+namespace native = heads::native;
+namespace v1 = sonarsim::v1;
+
+namespace {
+
+std::string invalid(const std::function<void()>& f, v1::ErrorCode expected) {
+    try {
+        f();
+    } catch (const native::InvalidMessage& e) {
+        EXPECT_EQ(e.code(), expected);
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(NativeHead, QuantisesEnergyOnTheDbWindow) {
+    // [-100, -20] dB over 255 codes: 1e-5 is -50 dB, (50 / 80) · 255 = 159.375.
+    const std::vector<float> energy{0.0f, 1e-5f, 1e-12f, 1.0f, -1.0f};
+    const std::string u8 = native::encodeSamples(energy, sonar::SampleType::U8, -100, -20);
+    ASSERT_EQ(u8.size(), 5u);
+    EXPECT_EQ(std::uint8_t(u8[0]), 0);    // no echo
+    EXPECT_EQ(std::uint8_t(u8[1]), 159);
+    EXPECT_EQ(std::uint8_t(u8[2]), 0);    // below the window
+    EXPECT_EQ(std::uint8_t(u8[3]), 255);  // above it
+    EXPECT_EQ(std::uint8_t(u8[4]), 0);
+    // u16: (50 / 80) · 65535 = 40959.375 → 40959 = 0x9FFF, little-endian.
+    const std::string u16 = native::encodeSamples({1e-5f}, sonar::SampleType::U16, -100, -20);
+    ASSERT_EQ(u16.size(), 2u);
+    EXPECT_EQ(std::uint8_t(u16[0]), 0xFF);
+    EXPECT_EQ(std::uint8_t(u16[1]), 0x9F);
+    const std::string f32 = native::encodeSamples({1.5f}, sonar::SampleType::F32, -100, -20);
+    EXPECT_EQ(f32, std::string("\x00\x00\xc0\x3f", 4));  // IEEE 754 1.5, little-endian
+}
+
+TEST(NativeHead, RefusesPosesThatAreNotPoses) {
+    v1::Pose3 p;
+    p.mutable_orientation()->set_w(1);
+    EXPECT_EQ(invalid([&] { native::fromMessage(p, "vehicle"); }, v1::ERROR_CODE_INVALID_POSE), "");
+    p.mutable_position()->set_y(NAN);
+    EXPECT_EQ(invalid([&] { native::fromMessage(p, "vehicle"); }, v1::ERROR_CODE_INVALID_POSE),
+              "vehicle.position: must be finite (got NaN or infinity)");
+    p.mutable_position()->set_y(0);
+    p.mutable_orientation()->set_w(2);
+    EXPECT_EQ(invalid([&] { native::fromMessage(p, "mount"); }, v1::ERROR_CODE_INVALID_POSE),
+              "mount.orientation: quaternion norm is 2.000000, not 1 (send w = 1 for no rotation)");
+    // A 90° yaw survives the round trip.
+    const Pose yaw(1, 2, 3, 0, 0, kPi / 2);
+    const Pose back = native::fromMessage(native::toMessage(yaw), "vehicle");
+    EXPECT_NEAR(back.Rot().Yaw(), kPi / 2, 1e-12);
+    EXPECT_EQ(back.Pos(), yaw.Pos());
+}
+
+TEST(NativeHead, AppliesOnlyTheFieldsAnUpdateSets) {
+    sonar::SonarSpec spec;
+    v1::SonarConfig update;
+    update.set_beams(64);
+    const auto applied = native::applyConfig(spec, update);
+    EXPECT_EQ(applied.fls.beams, 64);
+    EXPECT_EQ(applied.fls.bins, spec.fls.bins);
+    EXPECT_EQ(applied.fls.maxRange, spec.fls.maxRange);
+    update.set_bins(0);
+    EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG),
+              "bins: must be within [1, 16384], got 0");
+    update.Clear();
+    update.set_beams(4000000000u);  // beyond int: refused, not wrapped
+    EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG),
+              "beams: must be within [1, 2048], got 4000000000");
+    update.Clear();
+    update.set_dtype(v1::DataType(9));
+    EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG),
+              "dtype: 9 is not f32, u16 or u8");
+    // Every field of a reply is set, in SI units.
+    const auto m = native::toMessage(spec);
+    EXPECT_TRUE(m.has_fov() && m.has_db_max() && m.has_seed());
+    EXPECT_DOUBLE_EQ(m.fov(), spec.fls.fovHorizontal);
+}
+
+TEST(NativeHead, FramesCarryPerBeamWidthsAndTheirShape) {
+    sonar::SonarSpec spec;
+    spec.name = "bow";
+    sonar::SonarFrame f;
+    f.beamAzimuths = {-0.1f, 0.0f, 0.1f};
+    f.binRanges = {1.0f, 2.0f};
+    f.data.assign(6, 0.25f);
+    f.beamWidth = 0.1;
+    f.aperture = 0.35;
+    f.frequency = 350e3;
+    const auto m = native::toMessage(f, spec);
+    EXPECT_EQ(m.sonar(), "bow");
+    EXPECT_EQ(m.beams(), 3u);
+    EXPECT_EQ(m.bins(), 2u);
+    ASSERT_EQ(m.rx_beamwidths_size(), 3);
+    EXPECT_FLOAT_EQ(m.rx_beamwidths(2), 0.1f);
+    EXPECT_FLOAT_EQ(m.tx_beamwidths(0), 0.35f);
+    EXPECT_EQ(m.beam_elevations_size(), 3);
+    EXPECT_EQ(m.data().size(), 6u * 4u);
+    EXPECT_EQ(m.dtype(), v1::DATA_TYPE_F32);
+}
+
+TEST(Endpoint, ParsesEveryKindAndNamesWhatIsWrong) {
+    const auto tcp = io::parseEndpoint("tcp://localhost:4750");
+    EXPECT_EQ(tcp.host, "127.0.0.1");
+    EXPECT_EQ(tcp.port, 4750);
+    EXPECT_EQ(io::parseEndpoint("tcp://[::1]:9").host, "::1");
+    EXPECT_TRUE(io::isLoopback("::1"));
+    EXPECT_TRUE(io::isLoopback("127.3.2.1"));
+    EXPECT_FALSE(io::isLoopback("0.0.0.0"));
+    const auto serial = io::parseEndpoint("serial:///dev/ttyUSB0?baud=921600");
+    EXPECT_EQ(serial.path, "/dev/ttyUSB0");
+    EXPECT_EQ(serial.baud, 921600u);
+    EXPECT_EQ(io::parseEndpoint("pty:///tmp/sonar").path, "/tmp/sonar");
+    const std::pair<const char*, const char*> bad[] = {
+        {"4750", "'4750': expected tcp://HOST:PORT, serial:///dev/ttyX?baud=N or pty:///PATH"},
+        {"tcp://127.0.0.1", "'tcp://127.0.0.1': no port (tcp://HOST:PORT)"},
+        {"tcp://127.0.0.1:-1", "'tcp://127.0.0.1:-1': port '-1' is not a number within [0, 65535]"},
+        {"serial://ttyS0", "'serial://ttyS0': expected an absolute path after serial://"},
+        {"serial:///dev/ttyS0?speed=9600", "'serial:///dev/ttyS0?speed=9600': the only option is ?baud=N"},
+        {"serial:///dev/ttyS0?baud=0", "'serial:///dev/ttyS0?baud=0': baud must be positive"},
+    };
+    for (const auto& [url, message] : bad) {
+        try {
+            io::parseEndpoint(url);
+            ADD_FAILURE() << url;
+        } catch (const std::invalid_argument& e) {
+            EXPECT_STREQ(e.what(), message);
+        }
+    }
+}
+
+TEST(ProtocolCrc, HardwareAndPortablePathsAgree) {
+    std::mt19937 random(7);
+    for (std::size_t size : {0u, 1u, 7u, 8u, 9u, 63u, 64u, 1000u, 1u << 20}) {
+        std::string bytes(size, '\0');
+        for (char& c : bytes) c = char(random());
+        EXPECT_EQ(protocol::crc32c(bytes), protocol::crc32cPortable(bytes)) << size;
+    }
+    EXPECT_EQ(protocol::crc32cPortable("123456789"), 0xE3069283u);
+}
