@@ -55,7 +55,7 @@ TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
         {[](auto& c) { c.renderSize = sonar::RenderSize{0, 10}; }, "render_size:"},
         {[](auto& c) { c.frequency = 0; }, "frequency: must be within [1e3, 1e7] Hz, got 0"},
         {[](auto& c) { c.gainDb = NAN; }, "gain_db: must be within [-200, 200] dB"},
-        {[](auto& c) { c.maxPingRate = 0; }, "max_ping_rate: must be within (0, 1000] Hz, got 0"},
+        {[](auto& c) { c.maxPingRate = 0; }, "max_ping_rate: must be within [0.001, 1000] Hz, got 0"},
         {[](auto& c) { c.dbMax = c.dbMin; }, "db_max: must be finite and above db_min"},
     };
     for (const auto& [breakIt, message] : cases) {

@@ -2,11 +2,13 @@
 
 import math
 import os
+import shutil
 import socket
 import struct
 import time
 import tty
 import urllib.parse
+from pathlib import Path
 
 import crc32c
 import numpy as np
@@ -280,7 +282,7 @@ def test_invalid_values_are_named_and_the_connection_goes_on(daemon):
     raw.send(envelope(request_id=8, sonar_frame=pb.SonarFrame()))
     assert_error(raw.receive(), pb.ERROR_CODE_NOT_SUPPORTED, "SonarFrame is sent by servers, not to them")
     raw.send(envelope(request_id=9, subscribe=pb.Subscribe(rate=-1, mode=pb.STREAM_MODE_REALTIME)))
-    assert_error(raw.receive(), pb.ERROR_CODE_INVALID_CONFIG, "rate: must be finite and >= 0 Hz")
+    assert_error(raw.receive(), pb.ERROR_CODE_INVALID_CONFIG, "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz")
     # The NaN pose was not taken: the vehicle is where the config put it.
     raw.send(envelope(request_id=10, ping_request=pb.PingRequest()))
     assert raw.receive().sonar_frame.sonar_pose.position.z == pytest.approx(5.2)
@@ -350,6 +352,10 @@ def test_the_native_protocol_over_a_pseudo_terminal(daemon, tmp_path):
         errors = [c.receive(), c.receive()]
         assert {e.error.code for e in errors} <= {pb.ERROR_CODE_BAD_MAGIC, pb.ERROR_CODE_BAD_CRC}
         assert c.ping().data.shape == (32, 50)
+        # A line has no connection to close: another version is refused, and the line goes on.
+        c.send(envelope(request_id=9, hello=pb.Hello(protocol_major=2)))
+        assert_error(c.receive(), pb.ERROR_CODE_UNSUPPORTED_VERSION, "protocol 2.x is not served")
+        assert c.ping().data.shape == (32, 50)
 
 
 def test_the_native_protocol_on_a_serial_device(daemon):
@@ -378,3 +384,49 @@ def test_listening_beyond_the_loopback_must_be_asked_for(sonarsimd, run):
     assert "--listen: tcp://0.0.0.0:0 is reachable beyond this machine; pass --allow-remote" in p.stderr
     p = run(sonarsimd, "--listen", "tcp://example.org:80")
     assert p.returncode == 2 and "'example.org' is not a numeric IP address" in p.stderr
+
+
+def test_the_cpp_example_program_talks_to_the_daemon(daemon, run, sonarsimd):
+    p = run(sonarsimd.parent / "sonarsim-client-example", daemon(), 3)
+    assert p.returncode == 0, p.stderr
+    assert "sonar 'fls': 256 beams x 500 bins, 0.5-50.0 m" in p.stdout
+    assert "lockstep ping 0: 256 x 500" in p.stdout
+    assert p.stdout.count("stream ping ") == 3
+
+
+def test_a_config_that_cannot_be_built_leaves_the_old_one(daemon, tmp_path):
+    shaders = tmp_path / "shaders"
+    shutil.copytree(Path(__file__).resolve().parents[2] / "shaders", shaders)
+    with sonarsim.Client(daemon("--shader-dir", shaders)) as c:
+        before = c.ping(stamp=1.0)
+        shutil.rmtree(shaders)
+        with pytest.raises(sonarsim.ServerError) as e:
+            c.configure(beams=64)  # a new geometry needs the shaders again
+        assert e.value.code == pb.ERROR_CODE_RENDER_FAILED
+        assert "cannot apply the config of 'fls': shader not found" in e.value.text
+        assert "the previous config stays" in e.value.text
+        assert c.config().beams == 256 and c.ping().data.shape == (256, 500)
+        # Gain, frequency and output change in place: no shaders needed.
+        cfg = c.configure(gain_db=10.0, frequency=720e3)
+        assert (cfg.gain_db, cfg.frequency) == (10.0, 720e3)
+        after = c.ping(stamp=1.0)
+        assert after.frequency == 720e3
+        np.testing.assert_allclose(after.data, before.data * np.float32(10.0), rtol=1e-6)
+
+
+def test_a_client_that_half_closes_still_gets_its_replies(daemon):
+    raw = Raw(daemon())
+    raw.send(envelope(request_id=1, ping_request=pb.PingRequest()))
+    raw.send(envelope(request_id=2, get_stats=pb.GetStats()))
+    raw.sock.shutdown(socket.SHUT_WR)
+    replies = sorted((raw.receive() for _ in range(2)), key=lambda r: r.request_id)
+    assert replies[0].HasField("sonar_frame") and replies[1].HasField("stats")
+    assert raw.closed_by_peer()
+
+
+def test_absurd_stream_rates_are_refused(daemon):
+    raw = Raw(daemon())
+    for rate in (1e-12, float("inf"), float("nan")):
+        raw.send(envelope(request_id=1, subscribe=pb.Subscribe(rate=rate, mode=pb.STREAM_MODE_REALTIME)))
+        assert_error(raw.receive(), pb.ERROR_CODE_INVALID_CONFIG, "rate: must be 0 (no cap)")
+    raw.close()

@@ -27,6 +27,8 @@ public:
                            sonar::BinningStats* stats = nullptr);
 
     const sonar::ForwardLookingSonar& sonar() const { return sonar_; }
+    // A config of the same geometry, in place (see sonar::sameGeometry).
+    void retune(const sonar::FlsConfig& config) { sonar_.retune(config); }
     // The last G-buffers, one per view, for inspection and tests.
     const std::vector<render::GBuffer>& gbuffers() const { return renderer_.gbuffers(); }
 

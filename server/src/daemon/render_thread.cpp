@@ -1,7 +1,6 @@
 #include "daemon/render_thread.hpp"
 
 #include <chrono>
-#include <iostream>
 
 #include "heads/native/native_codec.hpp"
 #include "sonarsim_protocol/framing.hpp"
@@ -70,6 +69,7 @@ Delivery RenderThread::render(std::size_t index, const Pose& vehicle, double sta
     Sonar& s = sonars_[index];
     Delivery d;
     d.sonar = index;
+    if (!s.pipeline) throw std::runtime_error("sonar '" + s.spec.name + "' has no pipeline");
     sonar::SonarFrame frame = s.pipeline->ping(vehicle * s.spec.mount, stamp, &d.timings);
     // The count is the sonar's, across reconfigurations that rebuild its pipeline.
     frame.pingNumber = s.pings++;
@@ -89,19 +89,20 @@ void RenderThread::apply(const Job& job) {
     d.session = job.session;
     d.requestId = job.requestId;
     d.kind = Delivery::Kind::ConfigApplied;
-    if (job.spec.fls != s.spec.fls) {
-        // One pipeline at a time on the context: the old one goes first.
-        s.pipeline.reset();
-        try {
-            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
-        } catch (const std::exception& e) {
-            d.kind = Delivery::Kind::ConfigFailed;
-            d.error = std::string("cannot apply the config of '") + s.spec.name + "': " + e.what() +
-                      "; the previous config stays";
-            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
+    try {
+        if (!s.pipeline || !sonar::sameGeometry(job.spec.fls, s.spec.fls)) {
+            // The old pipeline stays until the new one exists.
+            auto pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
+            s.pipeline = std::move(pipeline);
+        } else {
+            s.pipeline->retune(job.spec.fls);
         }
+        s.spec = job.spec;
+    } catch (const std::exception& e) {
+        d.kind = Delivery::Kind::ConfigFailed;
+        d.error = std::string("cannot apply the config of '") + s.spec.name + "': " + e.what() +
+                  (s.pipeline ? "; the previous config stays" : "");
     }
-    if (d.kind == Delivery::Kind::ConfigApplied) s.spec = job.spec;
     d.spec = s.spec;
     sink_(std::move(d));
 }
@@ -124,14 +125,13 @@ void RenderThread::run(std::promise<void>& ready) {
         if (!jobs_.empty()) {
             const Job job = std::move(jobs_.front());
             jobs_.pop_front();
-            const Pose vehicle = *job.vehicle;
             lock.unlock();
             if (job.kind == Job::Kind::Configure) {
                 apply(job);
             } else {
                 Delivery d;
                 try {
-                    d = render(job.sonar, vehicle, job.stamp, job.requestId);
+                    d = render(job.sonar, *job.vehicle, job.stamp, job.requestId);
                     d.kind = Delivery::Kind::LockstepFrame;
                 } catch (const std::exception& e) {
                     d.kind = Delivery::Kind::PingFailed;
@@ -184,10 +184,14 @@ void RenderThread::run(std::promise<void>& ready) {
             d = render(*next, vehicle, stamp, 0);
             d.kind = Delivery::Kind::StreamFrame;
         } catch (const std::exception& e) {
-            std::cerr << "sonarsimd: " << s.spec.name << ": rendering failed: " << e.what() << "\n";
+            // Reported through the sink (the server logs it); a sonar that
+            // keeps failing is retried once a second, not in a tight loop.
             d.kind = Delivery::Kind::StreamFailed;
             d.sonar = *next;
             d.error = std::string("rendering failed: ") + e.what();
+            lock.lock();
+            s.lastPing = Clock::now() + std::chrono::seconds(1);
+            lock.unlock();
         }
         sink_(std::move(d));
         lock.lock();

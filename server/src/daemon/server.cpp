@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "heads/native/native_codec.hpp"
@@ -39,7 +40,7 @@ const char* bodyName(v1::Envelope::BodyCase body) {
 
 Server::Server(asio::io_context& io, const RunConfig& config, std::string glRenderer)
     : io_(io), config_(config), glRenderer_(std::move(glRenderer)) {
-    for (const auto& spec : config.sonars) sonars_.push_back(SonarState{spec, 0, {}, {}});
+    for (const auto& spec : config.sonars) sonars_.push_back(SonarState{spec, 0, 0, {}, {}});
 }
 
 void Server::accept(std::unique_ptr<io::ByteChannel> channel) {
@@ -155,6 +156,8 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 const auto i = sonarNamed(session, rid, m.set_config().config().name());
                 if (!i) return;
                 sonars_[*i].spec = native::applyConfig(sonars_[*i].spec, m.set_config().config());
+                ++sonars_[*i].configsQueued;
+                ++session.configsInFlight;
                 updateDemand(*i);
                 renderer_->configure(session.id(), rid, *i, sonars_[*i].spec);
                 return;  // answered once the render thread has it
@@ -173,6 +176,7 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 if (p.has_vehicle()) renderer_->setVehicle(native::fromMessage(p.vehicle(), "vehicle"), p.stamp());
                 if (mounted) {
                     sonars_[*mounted].spec.mount = mount;
+                    ++sonars_[*mounted].configsQueued;
                     renderer_->configure(0, 0, *mounted, sonars_[*mounted].spec);
                 }
                 return;
@@ -200,8 +204,9 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 if (s.mode() != v1::STREAM_MODE_REALTIME && s.mode() != v1::STREAM_MODE_FAST)
                     return session.sendError(rid, v1::ERROR_CODE_INVALID_CONFIG,
                                              "mode: " + std::to_string(int(s.mode())) + " is not REALTIME (1) or FAST (2)");
-                if (!(s.rate() >= 0.0 && std::isfinite(s.rate())))
-                    return session.sendError(rid, v1::ERROR_CODE_INVALID_CONFIG, "rate: must be finite and >= 0 Hz");
+                if (!(s.rate() == 0.0 || (s.rate() >= kMinRate && std::isfinite(s.rate()))))
+                    return session.sendError(rid, v1::ERROR_CODE_INVALID_CONFIG,
+                                             "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz");
                 session.subscriptions[*i] = Subscription{s.mode(), s.rate(), {}};
                 updateDemand(*i);
                 return;
@@ -237,13 +242,19 @@ void Server::deliver(Delivery d) {
         addTimes(sonar.sum, t);
     }
     if (d.kind == Delivery::Kind::StreamFrame) return streamFrame(d);
-    if (d.kind == Delivery::Kind::StreamFailed) return;  // logged by the render thread
-    if (d.kind == Delivery::Kind::ConfigFailed) {
-        sonar.spec = d.spec;  // the render thread kept the old one
+    if (d.kind == Delivery::Kind::StreamFailed) {
+        std::cerr << "sonarsimd: " << sonar.spec.name << ": " << d.error << "\n";
+        return;
+    }
+    const bool configured = d.kind == Delivery::Kind::ConfigApplied || d.kind == Delivery::Kind::ConfigFailed;
+    // Once every queued change is in, the render thread's config is the truth
+    // (it differs from ours only if a change failed).
+    if (configured && --sonar.configsQueued == 0) {
+        sonar.spec = d.spec;
         updateDemand(d.sonar);
     }
     const auto it = sessions_.find(d.session);
-    if (it == sessions_.end()) return;  // the requester has gone
+    if (it == sessions_.end()) return;  // the requester has gone, or nobody asked
     Session& session = *it->second;
     switch (d.kind) {
         case Delivery::Kind::LockstepFrame:
@@ -251,6 +262,7 @@ void Server::deliver(Delivery d) {
             session.sendFrame(d.frame, false);
             break;
         case Delivery::Kind::ConfigApplied: {
+            --session.configsInFlight;
             v1::Envelope e;
             e.set_request_id(d.requestId);
             *e.mutable_sonar_config() = native::toMessage(d.spec);
@@ -262,6 +274,7 @@ void Server::deliver(Delivery d) {
             session.sendError(d.requestId, v1::ERROR_CODE_RENDER_FAILED, d.error);
             break;
         case Delivery::Kind::ConfigFailed:
+            --session.configsInFlight;
             session.sendError(d.requestId, v1::ERROR_CODE_RENDER_FAILED, d.error);
             break;
         case Delivery::Kind::StreamFrame:

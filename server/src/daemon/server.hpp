@@ -21,6 +21,8 @@ class Server {
 public:
     // At most this many lockstep pings queued per client; more are BUSY.
     static constexpr int kMaxPingsInFlight = 8;
+    // Slower subscriptions are refused: their periods overflow the clock.
+    static constexpr double kMinRate = 1e-3;  // Hz
 
     Server(asio::io_context& io, const RunConfig& config, std::string glRenderer);
     void attach(RenderThread& renderer) { renderer_ = &renderer; }
@@ -34,7 +36,8 @@ public:
 
 private:
     struct SonarState {
-        SonarSpec spec;
+        SonarSpec spec;        // as requested, ahead of the render thread
+        int configsQueued = 0;  // changes the render thread has yet to apply
         std::uint64_t pings = 0;
         v1::StageTimes last, sum;
     };

@@ -8,25 +8,31 @@ namespace sonarsim::daemon {
 
 Session::Session(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, Server& server, int queueDepth)
     : id_(id), channel_(std::move(channel)), server_(server), queueDepth_(std::size_t(queueDepth)),
-      timer_(server.io()) {}
+      retry_(server.io()), deadline_(server.io()) {}
 
 void Session::start() { read(); }
 
 void Session::read() {
-    if (closing_ || ended_) return;
+    if (state_ == State::Ended || readDone_) return;
     auto self = shared_from_this();
     channel_->asyncReadSome(asio::buffer(readBuffer_), [this, self](const std::error_code& ec, std::size_t n) {
-        if (ended_) return;
+        if (state_ == State::Ended) return;
         if (ec) {
-            if (!channel_->isLine()) return end();
-            // A line stays: wait for its other end to come back.
-            timer_.expires_after(std::chrono::milliseconds(100));
-            timer_.async_wait([this, self](const std::error_code& e) {
-                if (!e) read();
-            });
-            return;
+            if (channel_->isLine()) {
+                // A line stays: wait for its other end to come back.
+                retry_.expires_after(std::chrono::milliseconds(100));
+                retry_.async_wait([this, self](const std::error_code& e) {
+                    if (!e) read();
+                });
+                return;
+            }
+            readDone_ = true;
+            // A client that only half-closed still gets the replies it is owed.
+            if (ec == asio::error::eof && state_ == State::Open) return closeAfterFlush(std::chrono::seconds(30));
+            if (ec == asio::error::eof && state_ == State::Flushing) return;  // finishIfFlushed ends it
+            return end();
         }
-        onBytes(readBuffer_.data(), n);
+        if (state_ == State::Open) onBytes(readBuffer_.data(), n);  // later input is discarded
         read();
     });
 }
@@ -35,14 +41,14 @@ void Session::onBytes(const char* data, std::size_t size) {
     const bool line = channel_->isLine();
     if (line) lineDecoder_.feed(data, size);
     else streamDecoder_.feed(data, size);
-    while (!closing_ && !ended_) {
+    while (state_ == State::Open) {
         std::optional<std::string> payload;
         try {
             payload = line ? lineDecoder_.next() : streamDecoder_.next();
         } catch (const protocol::ProtocolError& e) {
             sendError(0, e.code(), e.what());
             // A byte stream cannot find the next frame; a COBS line can.
-            if (e.losesSync() && !line) closeAfterFlush();
+            if (e.losesSync()) closeAfterFlush();
             continue;
         }
         if (!payload) return;
@@ -73,7 +79,8 @@ void Session::sendError(std::uint64_t requestId, v1::ErrorCode code, const std::
 void Session::sendFrame(std::shared_ptr<const std::string> frame, bool stream) { enqueue(std::move(frame), stream, true); }
 
 void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, bool sonarFrame) {
-    if (ended_) return;
+    if (state_ == State::Ended || state_ == State::Draining) return;
+    if (stream && state_ != State::Open) return;  // a closing session takes replies only
     if (channel_->isLine()) {
         std::string encoded = protocol::cobsEncode(*frame);
         encoded.push_back('\0');
@@ -87,7 +94,6 @@ void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, boo
         if (queued >= queueDepth_) {
             for (auto it = queue_.begin() + (writing_ ? 1 : 0); it != queue_.end(); ++it) {
                 if (it->stream) {
-                    queuedBytes_ -= it->bytes->size();
                     queue_.erase(it);
                     ++counters_.framesDropped;
                     server_.countDrop();
@@ -95,52 +101,69 @@ void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, boo
                 }
             }
         }
-    } else if (queuedBytes_ + frame->size() > kMaxQueuedBytes) {
-        std::cerr << "sonarsimd: " << peer() << " leaves " << queuedBytes_ << " bytes of replies unread; closing it\n";
-        return end();
+    } else {
+        if (replyBytes_ + frame->size() > kMaxReplyBytes) {
+            std::cerr << "sonarsimd: " << peer() << " leaves " << replyBytes_
+                      << " bytes of replies unread; closing it\n";
+            return end();
+        }
+        replyBytes_ += frame->size();
     }
-    queuedBytes_ += frame->size();
     queue_.push_back(Out{std::move(frame), stream, sonarFrame});
     if (!writing_) write();
 }
 
 void Session::write() {
-    if (queue_.empty() || ended_) {
+    if (state_ == State::Ended) return;
+    if (queue_.empty()) {
         writing_ = false;
-        if (closing_ && queue_.empty()) end();
-        return;
+        return finishIfFlushed();
     }
     writing_ = true;
     auto self = shared_from_this();
     const auto& bytes = queue_.front().bytes;
     channel_->asyncWrite(asio::buffer(*bytes), [this, self](const std::error_code& ec, std::size_t n) {
-        if (ended_) return;
-        if (ec) return end();
+        if (state_ == State::Ended) return;
+        if (ec && !channel_->isLine()) return end();
         const Out done = queue_.front();
         queue_.pop_front();
-        queuedBytes_ -= done.bytes->size();
-        counters_.bytesSent += n;
-        if (done.sonarFrame) ++counters_.framesSent;
+        if (!done.stream) replyBytes_ -= done.bytes->size();
+        if (ec) {
+            // Nobody on the line to take it: what is queued is lost, the line stays.
+            queue_.clear();
+            replyBytes_ = 0;
+        } else {
+            counters_.bytesSent += n;
+            if (done.sonarFrame) ++counters_.framesSent;
+        }
         write();
     });
 }
 
-void Session::closeAfterFlush() {
-    if (closing_ || ended_) return;
-    closing_ = true;
-    if (!writing_ && queue_.empty()) return end();
-    // A peer that does not read is not waited for long.
+void Session::closeAfterFlush(std::chrono::seconds deadline) {
+    if (channel_->isLine() || state_ != State::Open) return;
+    state_ = State::Flushing;
     auto self = shared_from_this();
-    timer_.expires_after(std::chrono::seconds(2));
-    timer_.async_wait([this, self](const std::error_code& e) {
+    deadline_.expires_after(deadline);
+    deadline_.async_wait([this, self](const std::error_code& e) {
         if (!e) end();
     });
+    finishIfFlushed();
+}
+
+void Session::finishIfFlushed() {
+    if (state_ != State::Flushing || writing_ || !queue_.empty() || pingsInFlight > 0 || configsInFlight > 0) return;
+    if (readDone_) return end();
+    // FIN, then read (and discard) until the peer closes too or the deadline.
+    state_ = State::Draining;
+    channel_->shutdownSend();
 }
 
 void Session::end() {
-    if (ended_) return;
-    ended_ = true;
-    timer_.cancel();
+    if (state_ == State::Ended) return;
+    state_ = State::Ended;
+    retry_.cancel();
+    deadline_.cancel();
     channel_->close();
     server_.remove(id_);
 }

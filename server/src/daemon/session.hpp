@@ -32,7 +32,7 @@ class Session : public std::enable_shared_from_this<Session> {
 public:
     // Replies that a client leaves unread past this many bytes end its
     // session: stream frames are dropped instead, but replies never are.
-    static constexpr std::size_t kMaxQueuedBytes = 512u << 20;
+    static constexpr std::size_t kMaxReplyBytes = 512u << 20;
 
     Session(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, Server& server, int queueDepth);
     void start();
@@ -46,13 +46,18 @@ public:
     // A whole TCP-framed Envelope; a stream frame may be dropped if the
     // client is behind, a reply never is.
     void sendFrame(std::shared_ptr<const std::string> frame, bool stream);
-    // Stops reading, sends what is queued, then closes.
-    void closeAfterFlush();
+    // TCP: stops taking requests, sends what is queued and the replies still
+    // owed, then closes (cleanly: FIN, then waits for the peer's). At most
+    // `deadline` in all. A line has no connection and is never closed.
+    void closeAfterFlush(std::chrono::seconds deadline = std::chrono::seconds(2));
 
     std::map<std::size_t, Subscription> subscriptions;
+    // Replies the render thread owes: lockstep pings, config changes.
     int pingsInFlight = 0;
+    int configsInFlight = 0;
 
 private:
+    enum class State { Open, Flushing, Draining, Ended };
     struct Out {
         std::shared_ptr<const std::string> bytes;
         bool stream;      // droppable
@@ -62,6 +67,7 @@ private:
     void read();
     void onBytes(const char* data, std::size_t size);
     void write();
+    void finishIfFlushed();
     void end();
 
     std::uint64_t id_;
@@ -72,10 +78,12 @@ private:
     protocol::SerialDecoder lineDecoder_{protocol::kServerMaxPayload};
     std::array<char, 64 * 1024> readBuffer_{};
     std::deque<Out> queue_;  // the front is being written while writing_
-    std::size_t queuedBytes_ = 0;
-    bool writing_ = false, closing_ = false, ended_ = false;
+    std::size_t replyBytes_ = 0;  // queued bytes that may not be dropped
+    bool writing_ = false, readDone_ = false;
+    State state_ = State::Open;
     SessionCounters counters_;
-    asio::steady_timer timer_;  // retry on a line; flush deadline when closing
+    asio::steady_timer retry_;     // a line's pause after a read error
+    asio::steady_timer deadline_;  // for closing
 };
 
 }  // namespace sonarsim::daemon

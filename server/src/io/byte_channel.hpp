@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace sonarsim::io {
 
@@ -18,6 +19,9 @@ public:
     // Writes the whole buffer, which must outlive the call.
     virtual void asyncWrite(asio::const_buffer buffer, Handler handler) = 0;
     virtual void close() = 0;
+    // TCP: sends FIN, so that the peer reads what was sent before a close
+    // (a close with unread input would reset the connection). Else nothing.
+    virtual void shutdownSend() = 0;
     virtual std::string peer() const = 0;
     // A line (serial, pty) has no connection: it carries COBS frames, and
     // a read error on it is a pause, not an end.
@@ -39,6 +43,12 @@ public:
     void close() override {
         std::error_code ignored;
         stream_.close(ignored);
+    }
+    void shutdownSend() override {
+        if constexpr (std::is_same_v<Stream, asio::ip::tcp::socket>) {
+            std::error_code ignored;
+            stream_.shutdown(asio::ip::tcp::socket::shutdown_send, ignored);
+        }
     }
     std::string peer() const override { return peer_; }
     bool isLine() const override { return line_; }

@@ -16,7 +16,7 @@ namespace {
 class TcpListener final : public Listener {
 public:
     TcpListener(asio::io_context& io, const Endpoint& e, ChannelHandler onChannel)
-        : acceptor_(io), onChannel_(std::move(onChannel)) {
+        : acceptor_(io), pause_(io), onChannel_(std::move(onChannel)) {
         const asio::ip::tcp::endpoint at(asio::ip::make_address(e.host), e.port);
         std::error_code ec;
         acceptor_.open(at.protocol(), ec);
@@ -36,17 +36,25 @@ private:
     void accept() {
         acceptor_.async_accept([this](const std::error_code& ec, asio::ip::tcp::socket socket) {
             if (ec == asio::error::operation_aborted) return;
-            if (!ec) {
-                std::error_code ignored;
-                socket.set_option(asio::ip::tcp::no_delay(true), ignored);
-                const auto remote = socket.remote_endpoint(ignored);
-                const std::string peer = "tcp://" + remote.address().to_string() + ":" + std::to_string(remote.port());
-                onChannel_(std::make_unique<AsioChannel<asio::ip::tcp::socket>>(std::move(socket), peer, false));
+            if (ec) {
+                // Out of descriptors, say: it fails again at once, so pause
+                // rather than spin; the listener must not stop.
+                pause_.expires_after(std::chrono::milliseconds(100));
+                pause_.async_wait([this](const std::error_code& e) {
+                    if (!e) accept();
+                });
+                return;
             }
-            accept();  // a failed accept (out of descriptors, ...) must not stop the listener
+            std::error_code ignored;
+            socket.set_option(asio::ip::tcp::no_delay(true), ignored);
+            const auto remote = socket.remote_endpoint(ignored);
+            const std::string peer = "tcp://" + remote.address().to_string() + ":" + std::to_string(remote.port());
+            onChannel_(std::make_unique<AsioChannel<asio::ip::tcp::socket>>(std::move(socket), peer, false));
+            accept();
         });
     }
     asio::ip::tcp::acceptor acceptor_;
+    asio::steady_timer pause_;
     ChannelHandler onChannel_;
 };
 

@@ -14,15 +14,13 @@ namespace {
 }
 }  // namespace
 
-bool operator==(const FlsConfig& a, const FlsConfig& b) {
+bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
     const auto size = [](const std::optional<RenderSize>& r) {
         return r ? std::pair<int, int>{r->width, r->height} : std::pair<int, int>{-1, -1};
     };
     return a.fovHorizontal == b.fovHorizontal && a.apertureVertical == b.apertureVertical && a.beams == b.beams &&
-           a.bins == b.bins && a.minRange == b.minRange && a.maxRange == b.maxRange && a.soundSpeed == b.soundSpeed &&
-           size(a.renderSize) == size(b.renderSize) && a.frequency == b.frequency && a.gainDb == b.gainDb &&
-           a.seed == b.seed && a.maxPingRate == b.maxPingRate && a.sampleType == b.sampleType && a.dbMin == b.dbMin &&
-           a.dbMax == b.dbMax;
+           a.bins == b.bins && a.minRange == b.minRange && a.maxRange == b.maxRange &&
+           size(a.renderSize) == size(b.renderSize);
 }
 
 void validate(const FlsConfig& c) {
@@ -43,8 +41,8 @@ void validate(const FlsConfig& c) {
     if (!(c.frequency >= FlsLimits::kMinFrequency && c.frequency <= FlsLimits::kMaxFrequency))
         fail("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
     if (!(std::abs(c.gainDb) <= FlsLimits::kMaxGainDb)) fail("gain_db", "must be within [-200, 200] dB", c.gainDb);
-    if (!(c.maxPingRate > 0.0 && c.maxPingRate <= FlsLimits::kMaxPingRate))
-        fail("max_ping_rate", "must be within (0, 1000] Hz", c.maxPingRate);
+    if (!(c.maxPingRate >= FlsLimits::kMinPingRate && c.maxPingRate <= FlsLimits::kMaxPingRate))
+        fail("max_ping_rate", "must be within [0.001, 1000] Hz", c.maxPingRate);
     if (!std::isfinite(c.dbMin)) fail("db_min", "must be finite", c.dbMin);
     if (!(c.dbMax > c.dbMin && std::isfinite(c.dbMax))) fail("db_max", "must be finite and above db_min", c.dbMax);
     if (c.renderSize) {

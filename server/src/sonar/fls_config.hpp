@@ -29,6 +29,7 @@ struct FlsLimits {
     static constexpr double kMinFrequency = 1e3;    // Hz
     static constexpr double kMaxFrequency = 10e6;   // Hz; above every imaging sonar
     static constexpr double kMaxGainDb = 200.0;     // |gain|
+    static constexpr double kMinPingRate = 1e-3;    // Hz; slower is a stopped sonar
     static constexpr double kMaxPingRate = 1000.0;  // Hz
 };
 
@@ -65,8 +66,9 @@ struct FlsConfig {
     double pingRate() const { return std::min(soundSpeed / (2.0 * maxRange), maxPingRate); }
 };
 
-bool operator==(const FlsConfig& a, const FlsConfig& b);
-inline bool operator!=(const FlsConfig& a, const FlsConfig& b) { return !(a == b); }
+// The same views, beam taps and bins: what a new renderer and binner would
+// be built for. Other fields (frequency, gain, output) can change in place.
+bool sameGeometry(const FlsConfig& a, const FlsConfig& b);
 
 // Throws ConfigError("<field>: ...") for the first invalid field; fields
 // are named as in the YAML config.

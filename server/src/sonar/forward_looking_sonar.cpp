@@ -1,12 +1,11 @@
 #include "sonar/forward_looking_sonar.hpp"
 
-#include "acoustics/decibels.hpp"
-
 #include <algorithm>
 #include <stdexcept>
 #include <system_error>
 #include <thread>
 
+#include "acoustics/decibels.hpp"
 #include "sonar/view_plan.hpp"
 
 namespace sonarsim::sonar {
@@ -34,6 +33,11 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config)
     const size_t threads =
         cells > (size_t{4} << 20) ? 1 : std::clamp<size_t>(std::thread::hardware_concurrency(), 1, views_.size());
     workers_.assign(threads, BinAccumulator(config_.beams, {config_.minRange, config_.maxRange, config_.bins}));
+}
+
+void ForwardLookingSonar::retune(const FlsConfig& config) {
+    if (!sameGeometry(config, config_)) throw std::logic_error("retune: the geometry differs; build a new sonar");
+    config_ = validated(config);
 }
 
 SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers,

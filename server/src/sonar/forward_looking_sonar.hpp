@@ -17,6 +17,9 @@ public:
     explicit ForwardLookingSonar(const FlsConfig& config);  // validates; throws ConfigError
 
     const FlsConfig& config() const { return config_; }
+    // Takes a config of the same geometry (frequency, gain, output); throws
+    // ConfigError if invalid, std::logic_error if the geometry differs.
+    void retune(const FlsConfig& config);
     const std::vector<render::ViewSpec>& views() const { return views_; }
 
     // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Views are
