@@ -1,11 +1,13 @@
 """Shared fixtures: the built executables and a runner for them."""
 
 import os
+import signal
 import subprocess
-import time
 from pathlib import Path
 
 import pytest
+
+from stdout_lines import wait_for_line
 
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("SONARSIM_BUILD_DIR", ROOT / "build"))
@@ -64,9 +66,6 @@ def daemon(sonarsimd, tmp_path):
     ``daemon.output(i)`` the stdout+stderr of the i-th so far. After the test each
     process still running gets SIGTERM and, if it has not exited 10 s later, SIGKILL.
     """
-    import queue
-    import signal
-    import threading
 
     class _Daemons:
         def __init__(self):
@@ -86,34 +85,20 @@ def daemon(sonarsimd, tmp_path):
                 proc = subprocess.Popen([str(sonarsimd), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
                                         stdout=subprocess.PIPE, stderr=err_file, text=True, bufsize=1)
             self.processes.append(proc)
-            lines = queue.Queue()
-
-            def pump():  # keeps reading stdout so the daemon never blocks on a full pipe
-                with open(log, "a") as out:
-                    for line in proc.stdout:
-                        out.write(line)
-                        out.flush()
-                        lines.put(line)
-                lines.put(None)
-
-            threading.Thread(target=pump, daemon=True).start()
-            deadline = time.monotonic() + timeout
-            while True:
+            try:
+                line = wait_for_line(proc, "listening on ", timeout, copy_to=log)
+            except TimeoutError:
+                proc.kill()
+                proc.wait()
+                pytest.fail(f"sonarsimd printed no 'listening on' line within {timeout} s:\n" + self.output())
+            except EOFError:  # its stdout closed: it has exited
                 try:
-                    line = lines.get(timeout=max(0.0, deadline - time.monotonic()))
-                except queue.Empty:
+                    proc.wait(timeout=10)
+                except subprocess.TimeoutExpired:
                     proc.kill()
                     proc.wait()
-                    pytest.fail(f"sonarsimd printed no 'listening on' line within {timeout} s:\n" + self.output())
-                if line is None:  # its stdout closed: it has exited
-                    try:
-                        proc.wait(timeout=10)
-                    except subprocess.TimeoutExpired:
-                        proc.kill()
-                        proc.wait()
-                    pytest.fail(f"sonarsimd exited with {proc.returncode} before listening:\n" + self.output())
-                if "listening on " in line:
-                    return line.split("listening on ", 1)[1].strip()
+                pytest.fail(f"sonarsimd exited with {proc.returncode} before listening:\n" + self.output())
+            return line.split("listening on ", 1)[1].strip()
 
         def stop_all(self):
             for proc in self.processes:

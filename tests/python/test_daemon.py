@@ -2,6 +2,7 @@
 
 import math
 import os
+import select
 import shutil
 import socket
 import struct
@@ -10,6 +11,7 @@ import tty
 import urllib.parse
 from pathlib import Path
 
+import cobs.cobs
 import crc32c
 import numpy as np
 import pytest
@@ -179,7 +181,8 @@ def test_two_clients_share_the_vehicle(daemon):
         for frame in watcher.frames():
             if frame.position[2] == pytest.approx(30.2):
                 break
-        assert driver.stats().clients[0].frames_sent >= 1
+        clients = driver.stats().clients
+        assert len(clients) == 2 and all(c.frames_sent >= 1 for c in clients)
 
 
 def test_realtime_streams_keep_to_the_ping_rate_and_the_clients_rate(daemon):
@@ -193,14 +196,15 @@ def test_realtime_streams_keep_to_the_ping_rate_and_the_clients_rate(daemon):
         numbers = [next(frames).ping_number]
         while time.monotonic() - start < 2.0:
             numbers.append(next(frames).ping_number)
-        # At most 8 Hz (plus the first and a boundary frame).
-        assert len(numbers) <= 2.0 * 8 + 2
+        elapsed = time.monotonic() - start
+        # At most 8 Hz (plus the first and a boundary frame), and not far below.
+        assert elapsed * 8 / 2 <= len(numbers) <= elapsed * 8 + 2
         assert numbers == sorted(numbers)
         stats = c.stats()
-        slow_stats = [s for s in stats.clients if s.frames_sent and s.id != stats.clients[0].id]
         assert stats.sonars[0].ping_rate == 8.0
-        # The 2 Hz client got at most 2 a second over the same time.
-        assert all(s.frames_sent <= 2.5 * 2 + 2 for s in slow_stats)
+        # The 2 Hz client (connected second, so listed second) got at most 2 a second.
+        assert [s.id for s in stats.clients] == sorted(s.id for s in stats.clients)
+        assert 1 <= stats.clients[1].frames_sent <= (time.monotonic() - start) * 2 + 2
 
 
 def test_a_client_that_does_not_read_loses_old_frames_not_new_ones(daemon):
@@ -211,22 +215,26 @@ def test_a_client_that_does_not_read_loses_old_frames_not_new_ones(daemon):
     sub = pb.Envelope()
     sub.subscribe.mode = pb.STREAM_MODE_FAST
     sock.sendall(wire.encode_frame(sub))
-    time.sleep(3.0)  # fast frames pile up behind a reader that does not read
     with sonarsim.Client(url) as other:
-        stats = other.stats()
-        lagging = [s for s in stats.clients if s.frames_dropped > 0]
-        assert lagging and stats.frames_dropped >= lagging[0].frames_dropped
-        # The daemon still serves everyone else promptly.
+        # Fast frames pile up behind a reader that does not read, until its queue drops them.
+        deadline = time.monotonic() + 30
+        while not (lagging := [s for s in other.stats().clients if s.frames_dropped > 0]):
+            assert time.monotonic() < deadline, "no frame was dropped"
+            time.sleep(0.1)
+        assert other.stats().frames_dropped >= lagging[0].frames_dropped
+        # The daemon still serves everyone else.
         assert other.ping().data.shape == (256, 500)
     # The frames the slow reader gets jump ahead: dropped ones leave gaps.
     decoder, numbers = wire.StreamDecoder(), []
     sock.settimeout(10)
-    while len(numbers) < 12:
-        decoder.feed(sock.recv(1 << 20))
+    while not any(b - a > 1 for a, b in zip(numbers, numbers[1:])):
+        assert len(numbers) < 2000, "no gap in the ping numbers"
+        data = sock.recv(1 << 20)
+        assert data, "the daemon closed the connection"
+        decoder.feed(data)
         while (payload := decoder.next()) is not None:
             numbers.append(wire.parse_envelope(payload).sonar_frame.ping_number)
     sock.close()
-    assert any(b - a > 1 for a, b in zip(numbers, numbers[1:]))
 
 
 @pytest.mark.parametrize("name, data, code, text, closes", [
@@ -300,13 +308,13 @@ def test_another_major_version_is_refused_and_closed(daemon):
 
 def test_too_many_queued_pings_are_busy(daemon):
     raw = Raw(daemon())
-    for i in range(20):
-        raw.send(envelope(request_id=i + 1, ping_request=pb.PingRequest()))
-    replies = [raw.receive() for _ in range(20)]
-    frames = [r for r in replies if r.HasField("sonar_frame")]
-    busy = [r for r in replies if r.HasField("error")]
-    assert len(frames) >= 8 and len(frames) + len(busy) == 20
-    assert all(r.error.code == pb.ERROR_CODE_BUSY for r in busy)
+    # One write, so that the daemon reads all 20 before any frame is done.
+    raw.send_bytes(b"".join(wire.encode_frame(envelope(request_id=i + 1, ping_request=pb.PingRequest()))
+                            for i in range(20)))
+    replies = {r.request_id: r for r in (raw.receive() for _ in range(20))}
+    assert all(replies[i].HasField("sonar_frame") for i in range(1, 9))
+    for i in range(9, 21):
+        assert_error(replies[i], pb.ERROR_CODE_BUSY, "8 pings already queued for this client")
     raw.close()
 
 
@@ -346,11 +354,10 @@ def test_the_native_protocol_over_a_pseudo_terminal(daemon, tmp_path):
         frame = c.ping()
         assert frame.data.shape == (32, 50) and frame.data.max() > 0
         # Line noise and a damaged frame cost only themselves.
-        bad = bytearray(wire.encode_serial_frame(hello()))
-        bad[5] ^= 0x40
-        c._link.send(b"\x13\x37 noise \x00" + bytes(bad))
-        errors = [c.receive(), c.receive()]
-        assert {e.error.code for e in errors} <= {pb.ERROR_CODE_BAD_MAGIC, pb.ERROR_CODE_BAD_CRC}
+        damaged = bytearray(wire.encode_frame(hello()))
+        damaged[-1] ^= 0x01  # its CRC
+        c._link.send(b"\x13\x37 noise \x00" + cobs.cobs.encode(bytes(damaged)) + b"\x00")
+        assert [c.receive().error.code for _ in range(2)] == [pb.ERROR_CODE_BAD_MAGIC, pb.ERROR_CODE_BAD_CRC]
         assert c.ping().data.shape == (32, 50)
         # A line has no connection to close: another version is refused, and the line goes on.
         c.send(envelope(request_id=9, hello=pb.Hello(protocol_major=2)))
@@ -367,15 +374,18 @@ def test_the_native_protocol_on_a_serial_device(daemon):
     while f"listening on serial://{name}" not in daemon.output() and time.monotonic() < deadline:
         time.sleep(0.05)
     decoder = wire.SerialDecoder()
-    os.write(master, wire.encode_serial_frame(hello()))
-    deadline = time.monotonic() + 20
-    payload = None
-    while payload is None and time.monotonic() < deadline:
-        decoder.feed(os.read(master, 4096))
-        payload = decoder.next()
-    assert wire.parse_envelope(payload).server_info.sonars[0].name == "fls"
-    os.close(master)
-    os.close(slave)
+    try:
+        os.write(master, wire.encode_serial_frame(hello()))
+        deadline = time.monotonic() + 20
+        payload = None
+        while payload is None:
+            assert select.select([master], [], [], max(0.0, deadline - time.monotonic()))[0], "no reply"
+            decoder.feed(os.read(master, 4096))
+            payload = decoder.next()
+        assert wire.parse_envelope(payload).server_info.sonars[0].name == "fls"
+    finally:
+        os.close(master)
+        os.close(slave)
 
 
 def test_listening_beyond_the_loopback_must_be_asked_for(sonarsimd, run):

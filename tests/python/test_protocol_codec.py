@@ -345,3 +345,39 @@ def test_generated_python_matches_the_schema(tmp_path):
     committed = (ROOT / "clients" / "python" / "sonarsim" / "sonarsim_pb2.py").read_bytes()
     assert generated == committed, ("clients/python/sonarsim/sonarsim_pb2.py is stale: cd clients/python/sonarsim && "
                                     "protoc -I../../../protocol --python_out=. ../../../protocol/sonarsim.proto")
+
+
+# --- decoding samples, the header limit, overlong serial frames --------------------------------
+
+@pytest.mark.parametrize("name, top", [("sonar_frame_u16", 65535), ("sonar_frame_u8", 255)])
+def test_quantised_samples_decode_by_the_spec_formula(name, top):
+    from sonarsim import decode_frame
+
+    m = load(name).sonar_frame
+    frame = decode_frame(m)
+    width = 2 if top == 65535 else 1
+    codes = [int.from_bytes(m.data[i:i + width], "little") for i in range(0, len(m.data), width)]
+    # protocol/README.md: E = 10^((db_min + c/(2^n − 1)·(db_max − db_min))/10) for c > 0, else 0.
+    expected = [10 ** ((m.db_min + c / top * (m.db_max - m.db_min)) / 10) if c else 0.0 for c in codes]
+    assert frame.data.shape == (m.beams, m.bins)
+    assert frame.data.ravel().tolist() == pytest.approx(expected, rel=1e-6)
+    assert frame.codes.ravel().tolist() == codes and 0 in codes and max(codes) > 0
+
+
+def test_an_absurd_length_is_refused_from_the_header_alone():
+    decoder = wire.StreamDecoder(wire.SERVER_MAX_PAYLOAD)
+    decoder.feed(b"SN\x01\x00" + struct.pack("<I", 0xFFFFFFFF))  # 8 bytes: no payload, no CRC
+    with pytest.raises(wire.ProtocolError) as e:
+        decoder.next()
+    assert e.value.code == pb.ERROR_CODE_FRAME_TOO_LONG
+
+
+def test_a_serial_line_without_delimiters_is_bounded():
+    decoder = wire.SerialDecoder(max_payload=100)
+    decoder.feed(b"\x11" * 200)  # more than any 100-byte frame's COBS form, and no zero
+    with pytest.raises(wire.ProtocolError) as e:
+        decoder.next()
+    assert e.value.code == pb.ERROR_CODE_FRAME_TOO_LONG
+    # The rest of that frame is skipped up to its delimiter; the next frame decodes.
+    decoder.feed(b"\x22" * 50 + b"\0" + (VECTORS / "hello.serial.bin").read_bytes())
+    assert wire.parse_envelope(decoder.next()) == load("hello")

@@ -6,6 +6,7 @@ import socket
 import struct
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 import sonarsim
+import stdout_lines
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
 from sonarsim.fan import fan_image
@@ -61,6 +63,33 @@ def at(img, apex_x, apex_y, s, r, bearing_deg):
     """The pixel at r (in units of max range) and bearing (deg, + starboard)."""
     b = math.radians(bearing_deg)
     return img[int(apex_y - r * s * math.cos(b)), int(apex_x + r * s * math.sin(b))]
+
+
+def wait_for_line(proc, text, timeout=30):
+    """The first line of proc's stdout that holds `text`, within `timeout` s; a thread keeps reading the rest."""
+    try:
+        return stdout_lines.wait_for_line(proc, text, timeout)
+    except TimeoutError as e:
+        pytest.fail(str(e))
+    except EOFError:
+        proc.wait(timeout=10)
+        pytest.fail(f"exited {proc.returncode} before a line with {text!r}: {proc.stderr.read()}")
+
+
+def refused_port():
+    """A loopback socket bound to a port but not listening: connecting to its port is refused, and no one
+    else can take the port while it is open."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    return s
+
+
+def record_demo(daemon, tmp_path, frames=5, name="run.ssrec"):
+    url = daemon()
+    path = tmp_path / name
+    r = cli("record", url, path, "--frames", frames)
+    assert r.returncode == 0, r.stderr
+    return path
 
 
 def synthetic(fov, beams=64, bins=100, r0=1.0, r1=40.0):
@@ -128,9 +157,45 @@ def test_fan_image_orientation_and_geometry():
     inside = (rad > r0_px + 1.5) & (rad < r1_px - 1.5) & (np.abs(bearing) < fov / 2) & (edge_px < -1.5)
     assert not img[outside].any()
     assert img[inside].any(axis=1).all()
-    # Deterministic, and the grid/labels only add to it.
+    # Deterministic.
     assert np.array_equal(img, fan_image(f, size=SIZE, rings=False, labels=False))
-    assert not np.array_equal(fan_image(f, size=SIZE), fan_image(f, size=SIZE, rings=False, labels=False))
+
+    # The grid only adds to the same image: same size (margin 0), the pixels that differ all lie on the range
+    # rings (every 10 m of this 40 m fan) or the bearing lines (every 30 deg of its 120, the edges included).
+    def near_grid(rad, bearing, s):
+        k = s / r1  # px per m
+        tol = 2.5
+        on_ring = np.zeros(rad.shape, bool)
+        for rr in (10, 20, 30, 40):
+            on_ring |= np.abs(rad - rr * k) <= tol
+        on_line = np.zeros(rad.shape, bool)
+        for b in np.radians([-60, -30, 0, 30, 60]):
+            d = bearing - b
+            on_line |= (np.abs(rad * np.sin(d)) <= tol) & (np.cos(d) > 0) & (rad <= s + tol)
+        return on_ring | on_line
+
+    grid = fan_image(f, size=SIZE, rings=True, labels=False, margin=0)
+    assert grid.shape == img.shape
+    changed = (grid != img).any(axis=2)
+    assert changed.sum() > 1000  # rings and lines were drawn
+    assert not (changed & ~near_grid(rad, bearing, s)).any()
+    assert np.array_equal(grid[~near_grid(rad, bearing, s)], img[~near_grid(rad, bearing, s)])
+
+    # With labels, in the same margin: the labels are only outside the fan (in the margin), the fan is as above.
+    margin = max(30, SIZE // 12)
+    plain = fan_image(f, size=SIZE, rings=False, labels=False, margin=margin)
+    labelled = fan_image(f, size=SIZE, margin=margin)
+    w, h, ax, ay, s = fan_geometry(fov, labels=True)
+    assert plain.shape == labelled.shape == (h, w, 3)
+    yy, xx = np.mgrid[0:h, 0:w]
+    east, north = (xx + 0.5 - ax), (ay - yy - 0.5)
+    rad = np.hypot(east, north)
+    bearing = np.arctan2(east, north)
+    edge_px = rad * np.sin(np.abs(bearing) - fov / 2)
+    outside = (rad < 1.0 / r1 * s - 1.5) | (rad > s + 1.5) | (edge_px > 1.5)
+    changed = (labelled != plain).any(axis=2)
+    assert (changed & outside).sum() > 100  # labels and the header were drawn
+    assert not (changed & ~outside & ~near_grid(rad, bearing, s)).any()
 
 
 def test_fan_image_360_puts_the_apex_at_the_centre():
@@ -273,11 +338,7 @@ def test_replay_serves_the_recording(daemon, tmp_path):
     proc = subprocess.Popen([str(CLI), "replay", path, "--listen", "tcp://127.0.0.1:0"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        line = ""
-        deadline = time.monotonic() + 30
-        while "listening on" not in line and time.monotonic() < deadline:
-            line = proc.stdout.readline()
-            assert line or proc.poll() is None, proc.stderr.read()
+        line = wait_for_line(proc, "listening on")
         replay_url = line.split("listening on", 1)[1].strip()
         assert replay_url.startswith("tcp://127.0.0.1:")
 
@@ -341,19 +402,21 @@ def test_replay_paces_realtime_streams(daemon, tmp_path):
     info, frames = read_recording(path)
     assert all(m.stamp == 0 for m in frames)  # the daemon streams without pose stamps: the ping period paces
     period = 1 / min(info.sonars[0].max_ping_rate, info.sonars[0].sound_speed / (2 * info.sonars[0].max_range))
+    elapsed = {}
     for pace, mode in (("recorded", "realtime"), ("fast", "realtime"), ("recorded", "fast")):
         with ReplayServer(path, pace=pace) as server, sonarsim.Client(server.address) as c:
             c.subscribe(mode=mode)
-            start = time.monotonic()
             messages = c.frame_messages()
             next(messages)
+            start = time.monotonic()  # from the first frame: 6 gaps follow
             for _ in range(6):
                 next(messages)
-            elapsed = time.monotonic() - start
-            if pace == "recorded" and mode == "realtime":
-                assert elapsed >= 6 * period * 0.9, elapsed
-            else:
-                assert elapsed < 3 * period, (pace, mode, elapsed)
+            elapsed[pace, mode] = time.monotonic() - start
+    paced = elapsed["recorded", "realtime"]
+    assert paced >= 6 * period * 0.9, elapsed
+    # Unpaced: compared with the paced stream on the same machine, not with a fixed time.
+    assert elapsed["fast", "realtime"] < paced / 2, elapsed
+    assert elapsed["recorded", "fast"] < paced / 2, elapsed
 
 
 def test_info_prints_the_server(daemon):
@@ -372,17 +435,134 @@ def test_info_prints_the_server(daemon):
 
 
 def test_errors_are_one_line_and_exit_1(tmp_path):
-    with socket.socket() as s:  # a port nobody listens on
-        s.bind(("127.0.0.1", 0))
+    with refused_port() as s:  # bound, never listening: connections to it are refused while it stays open
         port = s.getsockname()[1]
-    for args in (("info", f"tcp://127.0.0.1:{port}"), ("view", f"tcp://127.0.0.1:{port}", "--out", tmp_path / "x.png"),
-                 ("record", f"tcp://127.0.0.1:{port}", tmp_path / "x.ssrec")):
-        r = cli(*args)
-        assert r.returncode == 1, (args, r.stderr)
-        assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
-        assert r.stderr.startswith(f"sonarsim {args[0]}: cannot connect to tcp://127.0.0.1:{port}")
+        for args in (("info", f"tcp://127.0.0.1:{port}"),
+                     ("view", f"tcp://127.0.0.1:{port}", "--out", tmp_path / "x.png"),
+                     ("record", f"tcp://127.0.0.1:{port}", tmp_path / "x.ssrec")):
+            r = cli(*args)
+            assert r.returncode == 1, (args, r.stderr)
+            assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+            assert r.stderr.startswith(f"sonarsim {args[0]}: cannot connect to tcp://127.0.0.1:{port}: "
+                                       "Connection refused"), r.stderr
     assert not (tmp_path / "x.png").exists()
     r = cli("replay", tmp_path / "missing.ssrec", "--listen", "tcp://127.0.0.1:0")
     assert r.returncode == 1 and "missing.ssrec" in r.stderr and r.stderr.count("\n") == 1
     for args in (("view", "--frames", "0"), ("info", "http://x"), ("record",), ("frobnicate",)):
         assert cli(*args).returncode == 2, args
+
+
+def test_replay_refuses_rates_the_protocol_does_not_allow(daemon, tmp_path):
+    url = daemon()
+    path = tmp_path / "run.ssrec"
+    assert cli("record", url, path, "--frames", 3).returncode == 0
+    text = "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz"
+    with ReplayServer(path, pace="fast") as server:
+        for target in (server.address, url):  # the replay answers as the daemon does
+            with sonarsim.Client(target) as c:
+                for rate in (1e-12, 0.0009, -1.0, math.inf, math.nan):
+                    c.subscribe(mode="fast", rate=rate)
+                    with pytest.raises(sonarsim.ServerError) as err:
+                        next(c.frame_messages())
+                    assert err.value.code == pb.ERROR_CODE_INVALID_CONFIG, (target, rate)
+                    assert err.value.text == text, (target, rate)
+                c.subscribe(mode="fast", rate=0.001)  # the lowest allowed: the first frame comes at once
+                assert next(c.frame_messages()).sonar == c.sonars[0]
+                assert c.stats().sonars  # still served
+
+
+def test_replay_refuses_frames_of_a_sonar_its_server_info_does_not_list(daemon, tmp_path):
+    path = record_demo(daemon, tmp_path, frames=2)
+    info, frames = read_recording(path)
+    frames = list(frames)
+    ghost = tmp_path / "ghost.ssrec"
+    with Recorder(ghost, info) as rec:
+        rec.write(frames[0])
+        frames[1].sonar = "ghost"
+        rec.write(frames[1])
+    with pytest.raises(ValueError, match=r"ghost\.ssrec: frames of sonar 'ghost', which the recorded ServerInfo "
+                                         r"does not list \(it has: fls\)"):
+        ReplayServer(ghost)
+    r = cli("replay", ghost, "--listen", "tcp://127.0.0.1:0")
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and "'ghost'" in r.stderr, r.stderr
+    with pytest.raises(ValueError, match="tcp://HOST:PORT"):
+        ReplayServer(path, listen="serial:///dev/ttyS0?baud=115200")
+
+
+def test_replay_close_ends_its_threads_before_the_file(daemon, tmp_path):
+    path = record_demo(daemon, tmp_path, frames=3)
+    server = ReplayServer(path, pace="fast")
+    server.start()
+    host, port = server.address[len("tcp://"):].rsplit(":", 1)
+    socks = []
+    try:
+        for _ in range(3):  # streaming fast to clients that do not read: the streams block in sendall
+            s = socket.create_connection((host, int(port)), timeout=10)
+            hello = pb.Envelope(request_id=1, hello=pb.Hello(protocol_major=1, client_name="test"))
+            sub = pb.Envelope(subscribe=pb.Subscribe(mode=pb.STREAM_MODE_FAST))
+            s.sendall(wire.encode_frame(hello) + wire.encode_frame(sub))
+            socks.append(s)
+        deadline = time.monotonic() + 10
+        while sum(t.name.startswith("replay-stream") for t in threading.enumerate()) < 3:
+            assert time.monotonic() < deadline, "the streams did not start"
+            time.sleep(0.05)
+        time.sleep(0.3)
+        start = time.monotonic()
+        server.close()
+        assert time.monotonic() - start < 5
+        alive = [t.name for t in threading.enumerate() if t.name.startswith("replay-stream")]
+        assert not alive
+        assert server._fd == -1
+    finally:
+        for s in socks:
+            s.close()
+
+
+def test_replay_lingers_after_an_error_that_closes(daemon, tmp_path):
+    """A Hello of another major version, and bad framing: the Error, then FIN; the server keeps reading
+    (so unread input cannot reset the connection and lose the Error) until the client closes too, or 2 s."""
+    path = record_demo(daemon, tmp_path, frames=2)
+    more = wire.encode_frame(pb.Envelope(request_id=2, get_stats=pb.GetStats())) * 20000  # ~ 200 kB
+    with ReplayServer(path) as server, sonarsim.Client(server.address) as watcher:
+        host, port = server.address[len("tcp://"):].rsplit(":", 1)
+        for first, code in ((wire.encode_frame(pb.Envelope(request_id=1, hello=pb.Hello(protocol_major=2))),
+                             pb.ERROR_CODE_UNSUPPORTED_VERSION),
+                            (b"GARBAGE!" * 4, pb.ERROR_CODE_BAD_MAGIC)):
+            with socket.create_connection((host, int(port)), timeout=10) as s:
+                peer = "tcp://{}:{}".format(*s.getsockname())
+                sent = time.monotonic()
+                s.sendall(first + more)
+                data = b""
+                while True:
+                    chunk = s.recv(1 << 16)
+                    if not chunk:
+                        break
+                    data += chunk
+                (_, payload), = split_frames_prefix_payloads(data)
+                assert pb.Envelope.FromString(payload).error.code == code
+                # Half-closed by the server, still read by it: the connection is there for 2 s after the Error.
+                time.sleep(max(0.0, sent + 1.2 - time.monotonic()))
+                assert peer in [c.peer for c in watcher.stats().clients], code
+            deadline = time.monotonic() + 5  # the client has closed: so does the server, at once
+            while peer in [c.peer for c in watcher.stats().clients]:
+                assert time.monotonic() < deadline, code
+                time.sleep(0.05)
+
+
+def split_frames_prefix_payloads(data: bytes):
+    return [(offset, frame[8:-4]) for offset, frame in split_frames_prefix(data)]
+
+
+def test_record_duration_ends_a_stalled_stream(daemon, tmp_path):
+    path = record_demo(daemon, tmp_path, frames=3)
+    out = tmp_path / "slow.ssrec"
+    with ReplayServer(path) as server:
+        start = time.monotonic()
+        # At 0.01 Hz the first frame comes at once, the next after 100 s: --duration ends the run before.
+        r = cli("record", server.address, out, "--rate", 0.01, "--duration", 1.5)
+        elapsed = time.monotonic() - start
+    assert r.returncode == 0, r.stderr
+    assert 1.4 < elapsed < 20, elapsed
+    assert "recorded 1 frames" in r.stdout, r.stdout
+    info, frames = read_recording(out)
+    assert len(list(frames)) == 1

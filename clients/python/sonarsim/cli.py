@@ -20,12 +20,11 @@ import signal
 import sys
 import threading
 import time
-import urllib.parse
 from typing import Iterator
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame, ping_rate
+from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame, enum_names, parse_url, ping_rate
 
 PROG = "sonarsim"
 
@@ -35,19 +34,10 @@ class CliError(Exception):
 
 
 def _url(text: str) -> str:
-    u = urllib.parse.urlsplit(text)
-    if u.scheme == "tcp":
-        try:
-            port = u.port
-        except ValueError:
-            port = None
-        if not u.hostname or port is None:
-            raise argparse.ArgumentTypeError(f"{text!r}: expected tcp://HOST:PORT")
-    elif u.scheme == "serial":
-        if not u.path:
-            raise argparse.ArgumentTypeError(f"{text!r}: expected serial:///dev/ttyX?baud=N")
-    else:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected tcp://HOST:PORT or serial:///dev/ttyX?baud=N")
+    try:
+        parse_url(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
     return text
 
 
@@ -77,13 +67,11 @@ def _connect(url: str, wait: float = 0.0) -> Client:
     while True:
         try:
             return Client(url, name="sonarsim-cli")
-        except ServerError:
-            raise
         except ConnectionRefusedError as e:
             if time.monotonic() >= deadline:
                 raise CliError(f"cannot connect to {url}: {e.strerror or e}") from None
             time.sleep(0.2)
-        except (OSError, ConnectionError) as e:
+        except OSError as e:
             raise CliError(f"cannot connect to {url}: {e.strerror or e}") from None
 
 
@@ -207,12 +195,25 @@ def _record(args) -> int:
             client.subscribe(args.sonar, mode=args.mode, rate=args.rate)
             start = time.monotonic()
             deadline = start + args.duration if args.duration else None
+            timeout = client.timeout  # a stalled stream still ends the run with an error after it
+            messages = client.frame_messages()
             try:
-                for m in client.frame_messages():
+                while True:
+                    at_deadline = False  # whether a read timing out now means the deadline has come
+                    if deadline is not None:
+                        left = deadline - time.monotonic()
+                        if left <= 0:
+                            break
+                        at_deadline = timeout is None or left <= timeout
+                        client.timeout = left if at_deadline else timeout
+                    try:
+                        m = next(messages)
+                    except TimeoutError:
+                        if at_deadline:
+                            break  # --duration is up, whether frames came or not
+                        raise
                     rec.write(m)
                     if args.frames and rec.frames >= args.frames:
-                        break
-                    if deadline is not None and time.monotonic() >= deadline:
                         break
             except KeyboardInterrupt:
                 pass
@@ -315,7 +316,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--wait", type=float, default=0.0, metavar="S",
                    help="keep trying to connect for S seconds while the server starts (default 0)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    modes = ("realtime", "fast")
+    modes = enum_names(pb.StreamMode, "STREAM_MODE_")
 
     v = sub.add_parser("view", help="draw fan images: a window, a PNG or an MP4",
                        description="Subscribe and draw fan images (forward up, starboard right, dB below the "
@@ -337,7 +338,7 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("record", help="record frames losslessly to a file",
                        description="Subscribe and record every frame, as received, until --frames, --duration "
                                    "or Ctrl-C.")
-    r.add_argument("url", type=_url, help="server, e.g. tcp://127.0.0.1:4750")
+    r.add_argument("url", type=_url, help=f"server, e.g. {DEFAULT_URL}")
     r.add_argument("file", help="recording to write (.ssrec)")
     r.add_argument("--frames", type=_positive_int, metavar="N", help="stop after N frames")
     r.add_argument("--duration", type=_positive_float, metavar="S", help="stop after S seconds")
@@ -349,8 +350,8 @@ def _parser() -> argparse.ArgumentParser:
     p_replay = sub.add_parser("replay", help="serve a recording like sonarsimd",
                               description="Serve a recording over TCP until SIGINT or SIGTERM.")
     p_replay.add_argument("file", help="recording (.ssrec)")
-    p_replay.add_argument("--listen", type=_url, default="tcp://127.0.0.1:4750", metavar="URL",
-                          help="tcp://HOST:PORT (default tcp://127.0.0.1:4750; port 0: any free one)")
+    p_replay.add_argument("--listen", type=_url, default=DEFAULT_URL, metavar="URL",
+                          help=f"tcp://HOST:PORT (default {DEFAULT_URL}; port 0: any free one)")
     p_replay.add_argument("--fast", action="store_true", help="stream as fast as clients read, not at the "
                                                               "recorded pace")
     p_replay.add_argument("--no-loop", action="store_true", help="end streams after the last frame")
@@ -374,9 +375,8 @@ def main(argv: list[str] | None = None) -> int:
         message = f"protocol error: {e}"
     except ValueError as e:  # damaged recordings, bad values
         message = str(e)
-    except (OSError, ConnectionError) as e:
-        message = f"{e.filename + ': ' if getattr(e, 'filename', None) else ''}{e.strerror or e}" \
-            if isinstance(e, OSError) else str(e)
+    except OSError as e:  # ConnectionError included
+        message = f"{str(e.filename) + ': ' if e.filename else ''}{e.strerror or e}"
     except KeyboardInterrupt:
         return 130
     print(f"{PROG} {args.command}: {message}", file=sys.stderr)

@@ -16,6 +16,7 @@ import collections
 import math
 import socket
 import urllib.parse
+from dataclasses import dataclass
 from typing import Iterator, Sequence
 
 import numpy as np
@@ -27,13 +28,8 @@ from sonarsim.frame import Frame
 DEFAULT_URL = "tcp://127.0.0.1:4750"
 
 
-class ServerError(Exception):
+class ServerError(wire.CodedError):
     """An Error message from the server; ``code`` is a sonarsim_pb2.ErrorCode."""
-
-    def __init__(self, code: int, text: str):
-        super().__init__(f"{pb.ErrorCode.Name(code)}: {text}")
-        self.code = code
-        self.text = text
 
 
 def pose3(position: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0.0, 0.0, 0.0)) -> pb.Pose3:
@@ -47,6 +43,17 @@ def pose3(position: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0
     m.orientation.y = cr * sp * cy + sr * cp * sy
     m.orientation.z = cr * cp * sy - sr * sp * cy
     return m
+
+
+def enum_names(enum, prefix: str) -> list[str]:
+    """The names a user types for an enum of the schema: DATA_TYPE_U16 -> "u16"."""
+    return [n[len(prefix):].lower() for n in enum.keys() if not n.endswith("UNSPECIFIED")]
+
+
+def _enum_value(enum, prefix: str, name: str) -> int:
+    if name.lower() not in enum_names(enum, prefix):
+        raise ValueError(f"{name!r}: expected one of {', '.join(enum_names(enum, prefix))}")
+    return enum.Value(prefix + name.upper())
 
 
 def ping_rate(config: pb.SonarConfig) -> float:
@@ -98,6 +105,14 @@ class _Tcp:
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.decoder = wire.StreamDecoder()
 
+    @property
+    def timeout(self) -> float | None:
+        return self.sock.gettimeout()
+
+    @timeout.setter
+    def timeout(self, seconds: float | None) -> None:
+        self.sock.settimeout(seconds)
+
     def send(self, data: bytes) -> None:
         self.sock.sendall(data)
 
@@ -117,6 +132,14 @@ class _Serial:
         self.port = serial.Serial(path, baudrate=baud, timeout=timeout)
         self.decoder = wire.SerialDecoder()
 
+    @property
+    def timeout(self) -> float | None:
+        return self.port.timeout
+
+    @timeout.setter
+    def timeout(self, seconds: float | None) -> None:
+        self.port.timeout = seconds
+
     def send(self, data: bytes) -> None:
         self.port.write(data)
 
@@ -130,16 +153,40 @@ class _Serial:
         self.port.close()
 
 
-def _open(url: str, timeout: float):
+@dataclass(frozen=True)
+class Address:
+    """Where a server is: ``tcp://HOST:PORT`` or ``serial:///dev/ttyX?baud=N``."""
+
+    scheme: str        # "tcp" or "serial"
+    host: str = ""     # tcp
+    port: int = 0      # tcp
+    path: str = ""     # serial
+    baud: int = 115200  # serial
+
+
+def parse_url(url: str) -> Address:
+    """The Address in `url`; ValueError names what is wrong."""
     u = urllib.parse.urlsplit(url)
     if u.scheme == "tcp":
-        if u.port is None:
+        try:
+            port = u.port
+        except ValueError:
+            port = None
+        if not u.hostname or port is None:
             raise ValueError(f"{url!r}: expected tcp://HOST:PORT")
-        return _Tcp(u.hostname, u.port, timeout)
+        return Address("tcp", host=u.hostname, port=port)
     if u.scheme == "serial":
         query = urllib.parse.parse_qs(u.query)
-        return _Serial(u.path, int(query.get("baud", ["115200"])[0]), timeout)
+        baud = query.get("baud", ["115200"])[0]
+        if not u.path or set(query) - {"baud"} or not baud.isdigit() or int(baud) == 0:
+            raise ValueError(f"{url!r}: expected serial:///dev/ttyX?baud=N")
+        return Address("serial", path=u.path, baud=int(baud))
     raise ValueError(f"{url!r}: expected tcp://HOST:PORT or serial:///dev/ttyX?baud=N")
+
+
+def _open(url: str, timeout: float):
+    a = parse_url(url)
+    return _Tcp(a.host, a.port, timeout) if a.scheme == "tcp" else _Serial(a.path, a.baud, timeout)
 
 
 class Client:
@@ -158,7 +205,11 @@ class Client:
         hello.hello.protocol_major = wire.VERSION
         hello.hello.protocol_minor = wire.PROTOCOL_MINOR
         hello.hello.client_name = name
-        self.info: pb.ServerInfo = self._request(hello, "server_info").server_info
+        try:
+            self.info: pb.ServerInfo = self._request(hello, "server_info").server_info
+        except BaseException:
+            self._link.close()
+            raise
 
     def __enter__(self) -> "Client":
         return self
@@ -168,6 +219,15 @@ class Client:
 
     def close(self) -> None:
         self._link.close()
+
+    @property
+    def timeout(self) -> float | None:
+        """Seconds a read waits for the server before TimeoutError (None: forever)."""
+        return self._link.timeout
+
+    @timeout.setter
+    def timeout(self, seconds: float | None) -> None:
+        self._link.timeout = seconds
 
     @property
     def sonars(self) -> list[str]:
@@ -195,10 +255,11 @@ class Client:
         while True:
             reply = self.receive()
             if reply.request_id != message.request_id:
-                if reply.HasField("sonar_frame"):
+                if reply.request_id == 0 and reply.HasField("sonar_frame"):
                     self._streamed.append(reply)
-                elif reply.HasField("error"):
+                elif reply.request_id == 0 and reply.HasField("error"):
                     raise ServerError(reply.error.code, reply.error.text)
+                # Else a reply to a request that raised before it came: stale.
                 continue
             if reply.HasField("error"):
                 raise ServerError(reply.error.code, reply.error.text)
@@ -220,7 +281,7 @@ class Client:
             if key == "mount":
                 m.set_config.config.mount.CopyFrom(value if isinstance(value, pb.Pose3) else pose3(*value))
             elif key == "dtype" and isinstance(value, str):
-                m.set_config.config.dtype = pb.DataType.Value(f"DATA_TYPE_{value.upper()}")
+                m.set_config.config.dtype = _enum_value(pb.DataType, "DATA_TYPE_", value)
             else:
                 setattr(m.set_config.config, key, value)
         return self._request(m, "sonar_config").sonar_config
@@ -247,7 +308,7 @@ class Client:
         """Stream frames: 'realtime' at the ping rate, or 'fast'; at most `rate` Hz if given."""
         m = pb.Envelope()
         m.subscribe.sonar = sonar
-        m.subscribe.mode = pb.StreamMode.Value(f"STREAM_MODE_{mode.upper()}")
+        m.subscribe.mode = _enum_value(pb.StreamMode, "STREAM_MODE_", mode)
         m.subscribe.rate = rate
         self.send(m)
 

@@ -50,10 +50,6 @@ class FanLayout:
     r_max: float         # m, far edge
     margin: int
 
-    @property
-    def fov(self) -> float:
-        return self.az_max - self.az_min
-
     def pixel(self, range_m: float, azimuth: float) -> tuple:
         """Continuous image coordinates of a point at `range_m`, `azimuth` (rad, + starboard)."""
         k = self.pixels_per_metre

@@ -22,7 +22,7 @@ class Frame:
     bin_length: float           # m
     position: tuple             # sonar in the world (ENU), m
     orientation_wxyz: tuple     # sonar (FLU) in the world
-    sonar: str = "fls"
+    sonar: str = ""             # the sonar's name; "" in files from --once
     frequency: float = 0.0      # Hz
     codes: np.ndarray | None = field(default=None, compare=False)  # u8/u16 samples as sent, else None
 

@@ -31,8 +31,6 @@ from typing import BinaryIO, Iterator
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
 
-SUFFIX = ".ssrec"
-
 
 class TruncatedRecordingWarning(UserWarning):
     """The recording ends inside a frame; that frame was skipped."""
@@ -137,26 +135,35 @@ def iter_frames(path: str | os.PathLike) -> Iterator[tuple[int, bytes, pb.Envelo
             offset += len(frame)
 
 
+def iter_recording(path: str | os.PathLike) -> Iterator[tuple[int, bytes, pb.Envelope]]:
+    """A recording's frames, checked: first the ServerInfo's, then each SonarFrame's (byte offset, the
+    frame's bytes, its Envelope), read lazily, in order.
+
+    Raises ValueError when the file is empty, does not start with a
+    ServerInfo or holds anything but SonarFrames after it; a partial frame at
+    the end is skipped with a TruncatedRecordingWarning (see the module's docstring).
+    """
+    path = os.fspath(path)
+    first = True
+    for offset, data, envelope in iter_frames(path):
+        if first:
+            if not envelope.HasField("server_info"):
+                raise ValueError(f"{path}: frame at byte 0 holds {envelope.WhichOneof('body')}, not the "
+                                 "ServerInfo a recording starts with")
+            first = False
+        elif not envelope.HasField("sonar_frame"):
+            raise ValueError(f"{path}: frame at byte {offset} holds {envelope.WhichOneof('body')}, "
+                             "not a SonarFrame")
+        yield offset, data, envelope
+    if first:
+        raise ValueError(f"{path}: empty recording (no ServerInfo)")
+
+
 def read_recording(path: str | os.PathLike) -> tuple[pb.ServerInfo, Iterator[pb.SonarFrame]]:
     """The recording's ServerInfo, and an iterator over its SonarFrames (read lazily, in order).
 
     Raises ValueError at once if the file does not start with a ServerInfo.
     """
-    path = os.fspath(path)
-    frames = iter_frames(path)
-    try:
-        _, _, first = next(frames)
-    except StopIteration:
-        raise ValueError(f"{path}: empty recording (no ServerInfo)") from None
-    if not first.HasField("server_info"):
-        raise ValueError(f"{path}: frame at byte 0 holds {first.WhichOneof('body')}, not the ServerInfo a "
-                         "recording starts with")
-
-    def sonar_frames() -> Iterator[pb.SonarFrame]:
-        for offset, _, envelope in frames:
-            if not envelope.HasField("sonar_frame"):
-                raise ValueError(f"{path}: frame at byte {offset} holds {envelope.WhichOneof('body')}, "
-                                 "not a SonarFrame")
-            yield envelope.sonar_frame
-
-    return first.server_info, sonar_frames()
+    frames = iter_recording(path)
+    _, _, first = next(frames)  # raises the ValueError of an empty recording itself
+    return first.server_info, (envelope.sonar_frame for _, _, envelope in frames)

@@ -7,7 +7,8 @@
 What it answers, per connection:
 
 - Hello: the recorded ServerInfo, as recorded (a Hello of another major
-  version: Error UNSUPPORTED_VERSION, then the connection is closed).
+  version: Error UNSUPPORTED_VERSION, then the connection is closed as after
+  a framing error).
 - GetConfig: the recorded SonarConfig of that sonar ("" = the first).
 - GetStats: a Stats: uptime, per sonar the frames served and the recorded
   ping rate (stage timings are 0: nothing is rendered), per client frames
@@ -22,7 +23,8 @@ What it answers, per connection:
   difference of their stamps where that is positive, else (frames streamed
   without pose stamps all carry stamp 0) by the sonar's ping period,
   ``1 / min(max_ping_rate, sound_speed / (2 max_range))`` of its recorded
-  config. A Subscribe's rate (Hz) caps either. With ``loop=True`` (the
+  config. A Subscribe's rate (Hz) caps either: 0 (no cap) or a finite rate
+  of at least 0.001 Hz, else Error INVALID_CONFIG. With ``loop=True`` (the
   default) the stream starts again from the first frame after the last, so
   ping numbers repeat; with ``loop=False`` it ends there (the connection
   stays open). A second Subscribe to the same sonar changes mode and rate
@@ -31,8 +33,11 @@ What it answers, per connection:
   as are the messages only servers send.
 
 Like the daemon, a framing error (bad magic, version, CRC, a frame over
-1 MiB) is answered with an Error and closes the connection; a payload that
-is not an Envelope is answered with an Error and the connection goes on.
+1 MiB) is answered with an Error and closes the connection (after sending
+FIN and reading what the client still sends until it closes too, or 2 s); a
+payload that is not an Envelope is answered with an Error and the connection
+goes on. A recording with frames of a sonar its ServerInfo does not list is
+refused (ValueError) when it is opened.
 Frames are sent with the bytes recorded (only request_id is rewritten when
 it has to be), so a client gets byte-identical SonarFrame messages.
 """
@@ -45,15 +50,17 @@ import socket
 import socketserver
 import threading
 import time
-import urllib.parse
 from dataclasses import dataclass, field
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.client import ping_rate
-from sonarsim.recording import iter_frames
+from sonarsim.client import parse_url, ping_rate
+from sonarsim.recording import iter_recording
 
 PACES = ("recorded", "fast")
+MIN_RATE = 0.001  # Hz, the lowest nonzero Subscribe rate (protocol/README.md)
+LINGER_S = 2.0    # after a framing error: how long the client gets to close too (protocol/README.md)
+CLOSE_JOIN_S = 5.0  # close(): how long to wait for the connections' threads to end
 
 
 @dataclass
@@ -71,13 +78,6 @@ class _Subscription:
     rate: float
     stop: threading.Event = field(default_factory=threading.Event)
     thread: threading.Thread | None = None
-
-
-def _parse_listen(listen: str) -> tuple[str, int]:
-    u = urllib.parse.urlsplit(listen)
-    if u.scheme != "tcp" or not u.hostname or u.port is None:
-        raise ValueError(f"{listen!r}: a replay listens at tcp://HOST:PORT")
-    return u.hostname, u.port
 
 
 class _TcpServer(socketserver.ThreadingTCPServer):
@@ -99,15 +99,17 @@ class _Connection:
         self.replay = replay
         self.sock = sock
         self.peer = f"tcp://{peer[0]}:{peer[1]}"
-        self.id = replay._register(self)
+        self.thread = threading.current_thread()  # the handler's; close() of the server joins it
         self.frames_sent = 0
         self.bytes_sent = 0
         self.errors = 0
         self.closed = threading.Event()
         self._send_lock = threading.Lock()
         self._subscriptions: dict[str, _Subscription] = {}
+        self._stream_threads: list[threading.Thread] = []  # every one started, Unsubscribed ones included
         self._ping_cursor: dict[str, int] = {}
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        replay._register(self)  # sets self.id; last: a server closing meanwhile closes this at once
 
     # --- sending ---------------------------------------------------------
     def _send(self, data: bytes, frame: bool = False) -> bool:
@@ -138,6 +140,9 @@ class _Connection:
 
     def send_recorded(self, rec: _Recorded, request_id: int) -> bool:
         data = self.replay._read(rec)
+        if data is None:  # the server is closed
+            self.closed.set()
+            return False
         if rec.request_id != request_id:
             e = wire.parse_envelope(wire.check_frame(data))
             e.request_id = request_id
@@ -175,16 +180,21 @@ class _Connection:
             self.close()
 
     def _linger(self) -> None:
-        """Send FIN after the Error and read what the client still sends for a moment: closing with unread
-        bytes would reset the connection and could lose the Error on its way."""
+        """After an Error that ends the connection: send FIN and read what the client still sends until it
+        closes too, or LINGER_S: closing with unread bytes would reset the connection and could lose the
+        Error on its way. run() then closes."""
         self.closed.set()
         try:
             self.sock.shutdown(socket.SHUT_WR)
-            self.sock.settimeout(1.0)
-            deadline = time.monotonic() + 1.0
-            while time.monotonic() < deadline and self.sock.recv(1 << 16):
-                pass
-        except OSError:
+            deadline = time.monotonic() + LINGER_S
+            while True:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    break
+                self.sock.settimeout(left)
+                if not self.sock.recv(1 << 16):
+                    break
+        except OSError:  # a timeout included
             pass
 
     def close(self) -> None:
@@ -192,10 +202,16 @@ class _Connection:
         for sub in list(self._subscriptions.values()):
             sub.stop.set()
         try:
-            self.sock.shutdown(socket.SHUT_RDWR)
+            self.sock.shutdown(socket.SHUT_RDWR)  # wakes the handler's recv and a stream's sendall
         except OSError:
             pass
         self.replay._unregister(self)
+
+    def join(self, deadline: float) -> None:
+        """Wait until the handler and stream threads have ended, or time.monotonic() reaches deadline."""
+        for t in [self.thread, *list(self._stream_threads)]:
+            if t is not threading.current_thread():
+                t.join(max(0.0, deadline - time.monotonic()))
 
     def _sonar(self, request_id: int, name: str) -> str | None:
         names = self.replay.sonars
@@ -215,7 +231,7 @@ class _Connection:
                 self.error(rid, pb.ERROR_CODE_UNSUPPORTED_VERSION,
                            f"protocol {m.hello.protocol_major}.x is not served; this server speaks "
                            f"{wire.VERSION}.{wire.PROTOCOL_MINOR}")
-                self.close()
+                self._linger()  # run() stops reading and closes
                 return
             e = pb.Envelope()
             e.server_info.CopyFrom(self.replay.info)
@@ -248,8 +264,9 @@ class _Connection:
             if s.mode not in (pb.STREAM_MODE_REALTIME, pb.STREAM_MODE_FAST):
                 self.error(rid, pb.ERROR_CODE_INVALID_CONFIG, f"mode: {s.mode} is not REALTIME (1) or FAST (2)")
                 return
-            if not (math.isfinite(s.rate) and s.rate >= 0):
-                self.error(rid, pb.ERROR_CODE_INVALID_CONFIG, "rate: must be finite and >= 0 Hz")
+            if not (s.rate == 0 or (math.isfinite(s.rate) and s.rate >= MIN_RATE)):
+                self.error(rid, pb.ERROR_CODE_INVALID_CONFIG,
+                           "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz")
                 return
             sub = self._subscriptions.get(sonar)
             if sub is not None and not sub.stop.is_set():
@@ -260,6 +277,7 @@ class _Connection:
                                           name=f"replay-stream-{self.id}-{sonar}")
             self._subscriptions[sonar] = sub
             sub.thread.start()
+            self._stream_threads = [t for t in self._stream_threads if t.is_alive()] + [sub.thread]
         elif body == "unsubscribe":
             sonar = self._sonar(rid, m.unsubscribe.sonar)
             if sonar is not None and sonar in self._subscriptions:
@@ -281,7 +299,7 @@ class _Connection:
         i = 0
         first = True
         previous: _Recorded | None = None  # None at the start and at the seam of a loop
-        while not sub.stop.is_set():
+        while not sub.stop.is_set() and not self.closed.is_set():
             rec = frames[i]
             paced = sub.mode == pb.STREAM_MODE_REALTIME and self.replay.pace == "recorded"
             gap = 0.0
@@ -317,41 +335,34 @@ class ReplayServer:
         self.path = os.fspath(path)
         self.pace = pace
         self.loop = loop
+        address = parse_url(listen)
+        if address.scheme != "tcp":
+            raise ValueError(f"{listen!r}: a replay listens at tcp://HOST:PORT, not on a {address.scheme} line")
         self.frames: dict[str, list[_Recorded]] = {}
-        info = None
-        for offset, data, envelope in iter_frames(self.path):
-            if info is None:
-                if not envelope.HasField("server_info"):
-                    raise ValueError(f"{self.path}: frame at byte 0 holds {envelope.WhichOneof('body')}, not the "
-                                     "ServerInfo a recording starts with")
-                info = envelope.server_info
-                continue
-            if not envelope.HasField("sonar_frame"):
-                raise ValueError(f"{self.path}: frame at byte {offset} holds {envelope.WhichOneof('body')}, "
-                                 "not a SonarFrame")
+        recorded = iter_recording(self.path)
+        _, _, first = next(recorded)
+        self.info: pb.ServerInfo = first.server_info
+        for offset, data, envelope in recorded:
             f = envelope.sonar_frame
             self.frames.setdefault(f.sonar, []).append(_Recorded(offset, len(data), f.stamp, envelope.request_id))
-        if info is None:
-            raise ValueError(f"{self.path}: empty recording (no ServerInfo)")
-        self.info: pb.ServerInfo = info
-        self.configs = {c.name: c for c in info.sonars}
-        for name in self.frames:
-            if name not in self.configs:  # frames of a sonar the ServerInfo does not list
-                c = self.info.sonars.add()
-                c.name = name
-                self.configs[name] = c
+        self.configs = {c.name: c for c in self.info.sonars}
         self.sonars = [c.name for c in self.info.sonars]
+        for name in self.frames:
+            if name not in self.configs:
+                raise ValueError(f"{self.path}: frames of sonar '{name}', which the recorded ServerInfo does not "
+                                 f"list (it has: {', '.join(self.sonars) or 'none'})")
         self._fd = os.open(self.path, os.O_RDONLY)
+        self._fd_lock = threading.Lock()  # close() closes the fd only while no pread runs
         self._lock = threading.Lock()
         self._connections: dict[int, _Connection] = {}
+        self._closing = False
         self._next_id = 1
         self._accepted = 0
         self._served_count: dict[str, int] = {name: 0 for name in self.sonars}
         self._started = time.monotonic()
         self._thread: threading.Thread | None = None
-        self._serving = False
         try:
-            self._server = _TcpServer(_parse_listen(listen), self)
+            self._server = _TcpServer((address.host, address.port), self)
         except BaseException:
             os.close(self._fd)
             raise
@@ -374,42 +385,44 @@ class ReplayServer:
             self._thread = threading.Thread(target=self._server.serve_forever, name="replay-accept", daemon=True)
             self._thread.start()
 
-    def serve_forever(self) -> None:
-        """Serve in this thread until close() is called from another."""
-        self._serving = True
-        try:
-            self._server.serve_forever()
-        finally:
-            self._serving = False
-
     def close(self) -> None:
-        """Stop accepting, close every connection and the file."""
+        """Stop accepting, close every connection, wait (CLOSE_JOIN_S at most) for their handler and stream
+        threads to end, then close the file."""
         if self._thread is not None:
             self._server.shutdown()
             self._thread.join()
             self._thread = None
-        elif self._serving:
-            self._server.shutdown()  # serve_forever() runs in another thread
         with self._lock:
+            self._closing = True  # a connection registering from now on is closed at once
             connections = list(self._connections.values())
         for c in connections:
             c.close()
+        deadline = time.monotonic() + CLOSE_JOIN_S
+        for c in connections:
+            c.join(deadline)
         self._server.server_close()
-        if self._fd >= 0:
-            os.close(self._fd)
-            self._fd = -1
+        with self._fd_lock:  # a thread that outlived the wait reads no closed, or reused, fd
+            if self._fd >= 0:
+                os.close(self._fd)
+                self._fd = -1
 
     # --- used by connections ---------------------------------------------
-    def _read(self, rec: _Recorded) -> bytes:
-        return os.pread(self._fd, rec.size, rec.offset)
+    def _read(self, rec: _Recorded) -> bytes | None:
+        """The recorded frame's bytes; None once the server is closed."""
+        with self._fd_lock:
+            if self._fd < 0:
+                return None
+            return os.pread(self._fd, rec.size, rec.offset)
 
-    def _register(self, c: _Connection) -> int:
+    def _register(self, c: _Connection) -> None:
         with self._lock:
-            i = self._next_id
+            i = c.id = self._next_id
             self._next_id += 1
             self._accepted += 1
-            self._connections[i] = c
-            return i
+            if self._closing:
+                c.closed.set()
+            else:
+                self._connections[i] = c
 
     def _unregister(self, c: _Connection) -> None:
         with self._lock:

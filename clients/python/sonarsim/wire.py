@@ -29,13 +29,17 @@ _LOSES_SYNC = {pb.ERROR_CODE_BAD_MAGIC, pb.ERROR_CODE_UNSUPPORTED_VERSION, pb.ER
                pb.ERROR_CODE_FRAME_TOO_LONG}
 
 
-class ProtocolError(Exception):
-    """A frame or message that breaks the protocol; ``code`` is an ErrorCode."""
+class CodedError(Exception):
+    """An error with an ErrorCode of the schema (``code``) and a text for people."""
 
     def __init__(self, code: int, text: str):
         super().__init__(f"{pb.ErrorCode.Name(code)}: {text}")
         self.code = code
         self.text = text
+
+
+class ProtocolError(CodedError):
+    """A frame or message that breaks the protocol."""
 
     @property
     def loses_sync(self) -> bool:
@@ -55,7 +59,7 @@ def encode_serial_frame(message: pb.Envelope) -> bytes:
 def check_header(header: bytes, max_payload: int) -> int:
     magic, version, flags, length = HEADER.unpack(header)
     if magic != MAGIC:
-        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"bad magic {magic!r} (expected b'SN')")
+        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"bad magic {magic!r} (expected {MAGIC!r})")
     if version != VERSION:
         raise ProtocolError(pb.ERROR_CODE_UNSUPPORTED_VERSION, f"framing version {version} (this side speaks {VERSION})")
     if flags != 0:
@@ -77,7 +81,8 @@ def _check_crc(frame: bytes | memoryview, length: int) -> None:
 def check_frame(frame: bytes, max_payload: int = CLIENT_MAX_PAYLOAD) -> bytes:
     """The payload of one complete frame, after checking header, length and CRC."""
     if len(frame) < HEADER.size + TRAILER.size:
-        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"frame of {len(frame)} bytes is shorter than the 12-byte minimum")
+        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"frame of {len(frame)} bytes is shorter than the "
+                                                     f"{HEADER.size + TRAILER.size}-byte minimum")
     length = check_header(frame[:HEADER.size], max_payload)
     if len(frame) != HEADER.size + length + TRAILER.size:
         raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"frame of {len(frame)} bytes, but its header says "
@@ -135,11 +140,26 @@ class StreamDecoder(_Decoder):
 class SerialDecoder(_Decoder):
     """Splits a serial byte stream at zero bytes; a damaged frame costs only itself."""
 
+    def __init__(self, max_payload: int = CLIENT_MAX_PAYLOAD):
+        super().__init__(max_payload)
+        frame = HEADER.size + max_payload + TRAILER.size
+        self._limit = frame + frame // 254 + 2  # COBS adds at most one byte in 254
+        self._skipping = False  # dropping an overlong frame up to its delimiter
+
     def next(self) -> bytes | None:
         while True:
             end = self._buffer.find(b"\0")
             if end < 0:
+                if len(self._buffer) > self._limit:
+                    self._buffer.clear()
+                    self._skipping = True
+                    raise ProtocolError(pb.ERROR_CODE_FRAME_TOO_LONG,
+                                        f"no frame delimiter within {self._limit} bytes")
                 return None
+            if self._skipping:
+                del self._buffer[:end + 1]
+                self._skipping = False
+                continue
             encoded = bytes(self._buffer[:end])
             del self._buffer[:end + 1]
             if not encoded:

@@ -61,13 +61,4 @@ SampleType parseSampleType(const std::string& text, const std::string& field) {
     throw ConfigError(field + ": expected f32, u16 or u8, got '" + text + "'");
 }
 
-const char* toString(SampleType type) {
-    switch (type) {
-        case SampleType::F32: return "f32";
-        case SampleType::U16: return "u16";
-        case SampleType::U8: return "u8";
-    }
-    return "?";
-}
-
 }  // namespace sonarsim::sonar

@@ -76,6 +76,5 @@ void validate(const FlsConfig& config);
 
 // "f32", "u16", "u8"; throws ConfigError naming `field` otherwise.
 SampleType parseSampleType(const std::string& text, const std::string& field);
-const char* toString(SampleType type);
 
 }  // namespace sonarsim::sonar

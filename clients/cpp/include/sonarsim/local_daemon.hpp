@@ -24,7 +24,6 @@ public:
 
     // The address of its first listener, from its "listening on URL" line.
     const std::string& url() const { return url_; }
-    pid_t pid() const { return pid_; }
 
 private:
     pid_t pid_ = 0;
