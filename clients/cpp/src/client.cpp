@@ -72,8 +72,10 @@ v1::Envelope Client::request(v1::Envelope message, v1::Envelope::BodyCase expect
     for (;;) {
         v1::Envelope reply = receive();
         if (reply.request_id() != id) {
-            if (reply.has_sonar_frame()) streamed_.push_back(std::move(reply));
-            else if (reply.has_error()) throw ServerError(reply.error().code(), reply.error().text());
+            if (reply.request_id() == 0 && reply.has_sonar_frame()) streamed_.push_back(std::move(reply));
+            else if (reply.request_id() == 0 && reply.has_error())
+                throw ServerError(reply.error().code(), reply.error().text());
+            // Else a reply to a request that threw before it came: stale.
             continue;
         }
         if (reply.has_error()) throw ServerError(reply.error().code(), reply.error().text());

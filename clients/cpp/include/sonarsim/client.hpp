@@ -6,6 +6,8 @@
 //   float v = frame.at(beam, bin);
 //
 // One Client is for one thread. Messages are those of protocol/sonarsim.proto.
+// Messages that get no reply (setPose, subscribe) are refused with an Error
+// that arrives later: the next call that reads throws it.
 #pragma once
 
 #include <cstdint>
