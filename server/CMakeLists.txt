@@ -36,6 +36,8 @@ add_library(sonarsim_core STATIC
   src/sonar/beam_lut.cpp
   src/sonar/range_binner.cpp
   src/sonar/forward_looking_sonar.cpp
+  src/sonar/msis_config.cpp
+  src/sonar/scan_schedule.cpp
   src/output/npy_writer.cpp
   src/output/fan_image.cpp
   src/daemon/install_paths.cpp
@@ -44,8 +46,11 @@ add_library(sonarsim_core STATIC
   src/daemon/fls_pipeline.cpp
   src/daemon/render_thread.cpp
   src/daemon/session.cpp
+  src/daemon/head_session.cpp
   src/daemon/server.cpp
   src/heads/native/native_codec.cpp
+  src/heads/ping360/ping_protocol.cpp
+  src/heads/ping360/ping360_head.cpp
   src/io/endpoint.cpp
   src/io/listeners.cpp
 )

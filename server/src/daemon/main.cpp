@@ -111,6 +111,13 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
         }));
         std::cout << "listening on " << listeners.back()->address() << "\n";
     }
+    for (std::size_t h = 0; h < config.heads.size(); ++h)
+        for (const auto& url : config.heads[h].listen) {
+            listeners.push_back(io::listen(io, io::parseEndpoint(url), [&server, h](std::unique_ptr<io::ByteChannel> c) {
+                server->acceptHead(std::move(c), h);
+            }));
+            std::cout << "head '" << config.heads[h].name << "' (Ping360) on " << listeners.back()->address() << "\n";
+        }
     for (const auto& s : config.sonars)
         std::cout << "sonar '" << s.name << "': " << s.fls.beams << " beams x " << s.fls.bins << " bins, "
                   << s.fls.minRange << "-" << s.fls.maxRange << " m, up to " << s.fls.pingRate() << " pings/s\n";

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "heads/native/native_codec.hpp"
+#include "sonar/scan_schedule.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 namespace sonarsim::daemon {
@@ -12,6 +13,7 @@ using Clock = std::chrono::steady_clock;
 RenderThread::RenderThread(const RunConfig& config, const scene::Scene& scene, Sink sink)
     : config_(config), scene_(scene), sink_(std::move(sink)), vehicle_(config.vehiclePose) {
     for (const auto& spec : config.sonars) sonars_.push_back(Sonar{spec, nullptr, 0, {}, {}});
+    for (const auto& head : config.heads) heads_.push_back(Sonar{SonarSpec{head.name, head.mount, {}}, nullptr, 0, {}, {}});
     std::promise<void> ready;
     auto started = ready.get_future();
     thread_ = std::thread([this, &ready] { run(ready); });
@@ -65,6 +67,34 @@ void RenderThread::configure(std::uint64_t session, std::uint64_t requestId, std
     wake_.notify_all();
 }
 
+void RenderThread::requestHeadPing(std::uint64_t session, std::size_t head, const sonar::FlsConfig& beam,
+                                   double azimuth) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        jobs_.push_back(Job{Job::Kind::HeadPing, session, 0, head, vehicle_, stamp_,
+                            SonarSpec{heads_.at(head).spec.name, {}, beam}, azimuth});
+    }
+    wake_.notify_all();
+}
+
+Delivery RenderThread::renderHead(const Job& job) {
+    Sonar& h = heads_[job.sonar];
+    Delivery d;
+    d.kind = Delivery::Kind::HeadFrame;
+    d.sonar = job.sonar;
+    d.session = job.session;
+    if (!h.pipeline || !sonar::sameGeometry(job.spec.fls, h.spec.fls))
+        h.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
+    else
+        h.pipeline->retune(job.spec.fls);
+    h.spec.fls = job.spec.fls;
+    const Pose head = sonar::headPose(*job.vehicle * h.spec.mount, job.azimuth);
+    sonar::SonarFrame frame = h.pipeline->ping(head, job.stamp, &d.timings);
+    frame.pingNumber = h.pings++;
+    d.raw = std::make_shared<const sonar::SonarFrame>(std::move(frame));
+    return d;
+}
+
 Delivery RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, std::uint64_t requestId) {
     Sonar& s = sonars_[index];
     Delivery d;
@@ -114,6 +144,7 @@ void RenderThread::run(std::promise<void>& ready) {
         for (auto& s : sonars_) s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
     } catch (...) {
         sonars_.clear();
+        heads_.clear();
         context_.reset();
         ready.set_exception(std::current_exception());
         return;
@@ -128,6 +159,17 @@ void RenderThread::run(std::promise<void>& ready) {
             lock.unlock();
             if (job.kind == Job::Kind::Configure) {
                 apply(job);
+            } else if (job.kind == Job::Kind::HeadPing) {
+                Delivery d;
+                try {
+                    d = renderHead(job);
+                } catch (const std::exception& e) {
+                    d.kind = Delivery::Kind::HeadFailed;
+                    d.session = job.session;
+                    d.error = std::string("rendering failed: ") + e.what();
+                }
+                d.sonar = job.sonar;
+                sink_(std::move(d));
             } else {
                 Delivery d;
                 try {
@@ -199,6 +241,7 @@ void RenderThread::run(std::promise<void>& ready) {
     // GL objects go before the context.
     lock.unlock();
     for (auto& s : sonars_) s.pipeline.reset();
+    for (auto& h : heads_) h.pipeline.reset();
     context_.reset();
 }
 

@@ -25,12 +25,13 @@ namespace sonarsim::daemon {
 // What the render thread hands out, frame or reply. The frame bytes are the
 // whole native frame (TCP framing) of an Envelope, shared by every receiver.
 struct Delivery {
-    enum class Kind { StreamFrame, LockstepFrame, ConfigApplied, StreamFailed, PingFailed, ConfigFailed };
+    enum class Kind { StreamFrame, LockstepFrame, ConfigApplied, StreamFailed, PingFailed, ConfigFailed, HeadFrame, HeadFailed };
     Kind kind = Kind::StreamFrame;
     std::size_t sonar = 0;
     std::uint64_t session = 0;    // the requester; 0 for stream frames
     std::uint64_t requestId = 0;
     std::shared_ptr<const std::string> frame;  // Stream/LockstepFrame
+    std::shared_ptr<const sonar::SonarFrame> raw;  // HeadFrame: a device head encodes it itself
     SonarSpec spec;                            // ConfigApplied: the config now in force
     std::string error;                         // *Failed
     StageTimings timings;
@@ -61,15 +62,20 @@ public:
                      std::optional<Pose> vehicle, double stamp);
     // Takes effect after the requests queued before it.
     void configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, const SonarSpec& spec);
+    // A device head's ping (heads[head] of the config): one beam as `beam`
+    // says, the head turned to `azimuth` (rad, + starboard) on its mount, at
+    // the vehicle's pose now. Delivered as a HeadFrame to `session`.
+    void requestHeadPing(std::uint64_t session, std::size_t head, const sonar::FlsConfig& beam, double azimuth);
 
 private:
     struct Job {
-        enum class Kind { Ping, Configure } kind;
+        enum class Kind { Ping, Configure, HeadPing } kind;
         std::uint64_t session, requestId;
-        std::size_t sonar;
+        std::size_t sonar;  // or the head, for HeadPing
         std::optional<Pose> vehicle;
         double stamp;
-        SonarSpec spec;
+        SonarSpec spec;        // Configure; HeadPing: its fls is the beam
+        double azimuth = 0.0;  // HeadPing: rad, + starboard
     };
     struct Sonar {
         SonarSpec spec;
@@ -82,6 +88,7 @@ private:
     void run(std::promise<void>& ready);
     Delivery render(std::size_t sonar, const Pose& vehicle, double stamp, std::uint64_t requestId);
     void apply(const Job& job);
+    Delivery renderHead(const Job& job);
 
     const RunConfig& config_;
     const scene::Scene& scene_;
@@ -93,6 +100,7 @@ private:
     std::condition_variable wake_;
     std::deque<Job> jobs_;
     std::vector<Sonar> sonars_;
+    std::vector<Sonar> heads_;  // one beam each; rebuilt when a head's beam changes
     Pose vehicle_;
     double stamp_ = 0.0;
     bool stop_ = false;

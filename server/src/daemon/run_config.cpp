@@ -87,6 +87,30 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
     return spec;
 }
 
+HeadSpec readHead(const YAML::Node& node, const std::string& at) {
+    if (!node.IsMap()) throw ConfigError(at + ": expected a map");
+    HeadSpec head;
+    for (const auto& kv : node) {
+        const auto key = kv.first.as<std::string>();
+        const YAML::Node& v = kv.second;
+        const std::string field = at + "." + key;
+        if (key == "name") head.name = text(v, field);
+        else if (key == "type") {
+            if (text(v, field) != "ping360") throw ConfigError(field + ": only 'ping360' is supported, got '" + text(v, field) + "'");
+        } else if (key == "mount") head.mount = yamlPose(v, field);
+        else if (key == "listen") {
+            if (v.IsSequence())
+                for (const auto& url : v) head.listen.push_back(text(url, field));
+            else
+                head.listen.push_back(text(v, field));
+        } else if (key == "db_min") head.dbMin = scalar<double>(v, field);
+        else if (key == "db_max") head.dbMax = scalar<double>(v, field);
+        else
+            throw ConfigError(field + ": unknown key (expected name, type, mount, listen, db_min, db_max)");
+    }
+    return head;
+}
+
 }  // namespace
 
 void loadConfigFile(const fs::path& file, RunConfig& c) {
@@ -129,11 +153,15 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                     for (const auto& url : v) c.listen.push_back(text(url, "listen"));
                 else
                     c.listen.push_back(text(v, "listen"));
+            } else if (key == "heads") {
+                if (!v.IsSequence()) throw ConfigError("heads: expected a list of device heads");
+                for (std::size_t i = 0; i < v.size(); ++i)
+                    c.heads.push_back(readHead(v[i], "heads[" + std::to_string(i) + "]"));
             } else if (key == "allow_remote") c.allowRemote = scalar<bool>(v, "allow_remote");
             else if (key == "client_queue") c.clientQueue = scalar<int>(v, "client_queue");
             else
                 throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonars, "
-                                        "listen, allow_remote, client_queue)");
+                                        "heads, listen, allow_remote, client_queue)");
         }
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
@@ -188,6 +216,24 @@ void validate(const RunConfig& c) {
         if (endpoint.kind == io::Endpoint::Kind::Tcp && !io::isLoopback(endpoint.host) && !c.allowRemote)
             throw ConfigError("listen: " + url + " is reachable beyond this machine; pass --allow-remote "
                               "(or allow_remote: true) to serve it");
+    }
+    for (std::size_t i = 0; i < c.heads.size(); ++i) {
+        const auto& h = c.heads[i];
+        const std::string at = "heads[" + std::to_string(i) + "]";
+        if (h.listen.empty()) throw ConfigError(at + ".listen: a head needs a serial:// or pty:// line");
+        for (const auto& url : h.listen) {
+            io::Endpoint endpoint;
+            try {
+                endpoint = io::parseEndpoint(url);
+            } catch (const std::invalid_argument& e) {
+                throw ConfigError(at + ".listen: " + e.what());
+            }
+            if (endpoint.kind == io::Endpoint::Kind::Tcp)
+                throw ConfigError(at + ".listen: " + url + ": a Ping360 is served on serial:// or pty:// lines");
+        }
+        if (!isFinite(h.mount)) throw ConfigError(at + ".mount: must be finite (got NaN or infinity)");
+        if (!(std::isfinite(h.dbMin) && std::isfinite(h.dbMax) && h.dbMax > h.dbMin))
+            throw ConfigError(at + ".db_max: must be finite and above db_min");
     }
     if (c.clientQueue < 1 || c.clientQueue > 1024)
         throw ConfigError("client_queue: must be within [1, 1024], got " + std::to_string(c.clientQueue));

@@ -16,6 +16,15 @@ inline constexpr const char* kDefaultListen = "tcp://127.0.0.1:4750";
 
 using sonar::SonarSpec;
 
+// An emulated device head: a Ping360 on a pseudo-terminal or serial port.
+struct HeadSpec {
+    std::string name = "ping360";
+    Pose mount;  // head (FLU, angle 0 forward) in the vehicle body (FLU)
+    std::vector<std::string> listen;  // serial:///dev/ttyX?baud=N or pty:///PATH
+    double dbMin = -100.0;  // dB: intensity 0
+    double dbMax = -20.0;   // dB: intensity 255
+};
+
 struct RunConfig {
     std::filesystem::path scene;
     std::vector<std::filesystem::path> resourcePaths;
@@ -23,6 +32,7 @@ struct RunConfig {
     gl::Backend backend = gl::Backend::Auto;
     Pose vehiclePose;  // vehicle body (FLU) in the world (ENU)
     std::vector<SonarSpec> sonars{SonarSpec{}};
+    std::vector<HeadSpec> heads;
     // tcp://HOST:PORT, serial:///dev/ttyX?baud=N, pty:///path/to/link
     std::vector<std::string> listen{kDefaultListen};
     bool allowRemote = false;  // listening beyond the loopback must be asked for

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "heads/native/native_codec.hpp"
+#include "sonar/msis_config.hpp"
 
 namespace sonarsim::daemon {
 
@@ -47,6 +48,19 @@ void Server::accept(std::unique_ptr<io::ByteChannel> channel) {
     auto session = std::make_shared<Session>(nextSession_++, std::move(channel), *this, config_.clientQueue);
     ++connections_;
     sessions_[session->id()] = session;
+    session->start();
+}
+
+void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head) {
+    const auto& spec = config_.heads.at(head);
+    sonar::FlsConfig beam = sonar::beamConfig(sonar::ping360Config());
+    auto session = std::make_shared<HeadSession>(
+        nextSession_++, std::move(channel), heads::ping360::Ping360Head(beam.soundSpeed, spec.dbMin, spec.dbMax), beam,
+        [this, head](std::uint64_t id, const sonar::FlsConfig& b, double azimuth) {
+            renderer_->requestHeadPing(id, head, b, azimuth);
+        },
+        io_);
+    heads_[session->id()] = session;
     session->start();
 }
 
@@ -229,6 +243,13 @@ void Server::handle(Session& session, const v1::Envelope& m) {
 }
 
 void Server::deliver(Delivery d) {
+    if (d.kind == Delivery::Kind::HeadFrame || d.kind == Delivery::Kind::HeadFailed) {
+        const auto head = heads_.find(d.session);
+        if (head == heads_.end()) return;
+        if (d.kind == Delivery::Kind::HeadFrame) head->second->onFrame(*d.raw);
+        else head->second->onRenderFailed(d.error);
+        return;
+    }
     auto& sonar = sonars_.at(d.sonar);
     if (d.frame) {
         ++sonar.pings;
@@ -278,7 +299,9 @@ void Server::deliver(Delivery d) {
             session.sendError(d.requestId, v1::ERROR_CODE_RENDER_FAILED, d.error);
             break;
         case Delivery::Kind::StreamFrame:
-        case Delivery::Kind::StreamFailed: break;
+        case Delivery::Kind::StreamFailed:
+        case Delivery::Kind::HeadFrame:
+        case Delivery::Kind::HeadFailed: break;
     }
 }
 

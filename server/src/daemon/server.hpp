@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "daemon/head_session.hpp"
 #include "daemon/render_thread.hpp"
 #include "daemon/run_config.hpp"
 #include "daemon/session.hpp"
@@ -29,6 +30,8 @@ public:
 
     asio::io_context& io() { return io_; }
     void accept(std::unique_ptr<io::ByteChannel> channel);
+    // A line for heads[head] of the config.
+    void acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head);
     void handle(Session& session, const v1::Envelope& message);
     void deliver(Delivery delivery);
     void remove(std::uint64_t session);
@@ -55,6 +58,7 @@ private:
     RenderThread* renderer_ = nullptr;
     std::vector<SonarState> sonars_;
     std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
+    std::map<std::uint64_t, std::shared_ptr<HeadSession>> heads_;
     std::uint64_t nextSession_ = 1, connections_ = 0, framesDropped_ = 0;
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };

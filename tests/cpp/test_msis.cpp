@@ -1,0 +1,384 @@
+// The mechanical scanning sonar: its config, the head's scan schedule
+// (angles and times worked out by hand), and a 360° scan of the demo_msis
+// grid of posts on the real renderer, checked against the post positions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sonar/msis_config.hpp"
+#include "sonar/scan_schedule.hpp"
+#include "test_support.hpp"
+
+using namespace sonarsim;
+using namespace sonarsim::test;
+using sonar::ConfigError;
+using sonar::MsisConfig;
+using sonar::ScanMode;
+using sonar::ScanSchedule;
+
+namespace {
+
+std::string validationError(const MsisConfig& c) {
+    try {
+        sonar::validate(c);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+template <typename Change>
+std::string errorWith(Change change) {
+    MsisConfig c;
+    change(c);
+    return validationError(c);
+}
+
+std::vector<double> azimuthsDeg(ScanSchedule& s, int n) {
+    std::vector<double> out;
+    for (int i = 0; i < n; ++i) out.push_back(rad2deg(s.next().azimuth));
+    return out;
+}
+
+void expectAnglesDeg(const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-9) << "ping " << i;
+}
+
+// 30 m at 1500 m/s: the echo is back after 40 ms; with 10 ms of motor per
+// step a one-step ping interval is 50 ms.
+MsisConfig timedConfig() {
+    MsisConfig c;
+    c.maxRange = 30.0;
+    c.soundSpeed = 1500.0;
+    c.motorStepTime = 0.01;
+    c.maxPingRate = 100.0;  // 10 ms: does not bind
+    return c;
+}
+
+}  // namespace
+
+// ---- config ---------------------------------------------------------------
+
+TEST(MsisConfig, DefaultsAreTheSeedPapersMsis) {
+    const MsisConfig c;
+    EXPECT_DOUBLE_EQ(rad2deg(c.beamWidth), 3.0);
+    EXPECT_DOUBLE_EQ(rad2deg(c.apertureVertical), 35.0);
+    EXPECT_EQ(c.bins, 500);
+    EXPECT_DOUBLE_EQ(rad2deg(c.step), 1.8);
+    EXPECT_EQ(c.mode, ScanMode::Continuous);
+    EXPECT_DOUBLE_EQ(rad2deg(c.sectorStop - c.sectorStart), 360.0);
+    EXPECT_EQ(validationError(c), "");
+    EXPECT_EQ(ScanSchedule(c).pingsPerScan(), 200u);
+}
+
+TEST(MsisConfig, Ping360PresetIsValidAndStepsOneGradian) {
+    const MsisConfig c = sonar::ping360Config();
+    EXPECT_EQ(validationError(c), "");
+    EXPECT_DOUBLE_EQ(rad2deg(c.step), 0.9);
+    EXPECT_EQ(ScanSchedule(c).pingsPerScan(), 400u);
+    EXPECT_EQ(c.bins, 1200);
+    EXPECT_DOUBLE_EQ(c.motorStepTime, 0.006);
+    EXPECT_DOUBLE_EQ(rad2deg(c.beamWidth), 2.0);
+    EXPECT_DOUBLE_EQ(rad2deg(c.apertureVertical), 25.0);
+}
+
+TEST(MsisConfig, ValidationNamesTheFieldAsInYaml) {
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.beamWidth = 0; }), "beam_width_deg: must be within [0.1, 90] degrees, got 0");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.apertureVertical = deg2rad(130); }),
+              "aperture_deg: must be within (0, 120] degrees, got 130");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.bins = 0; }), "bins: must be within [1, 16384], got 0");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.minRange = -1; }), "min_range: must be a finite range >= 0 m, got -1");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxRange = 0.2; }),
+              "max_range: must be greater than min_range and at most 1000 m, got 0.2");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.soundSpeed = 340; }), "sound_speed: must be within [1300, 1800] m/s, got 340");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.frequency = 10; }), "frequency: must be within [1e3, 1e7] Hz, got 10");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = 0; }), "step_deg: must be within (0, 90] degrees, got 0");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = deg2rad(100); }), "step_deg: must be within (0, 90] degrees, got 100");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = deg2rad(200); }),
+              "sector_start_deg: must be within [-180, 180] degrees, got 200");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = c.sectorStop = deg2rad(-90); }),
+              "sector_stop_deg: must be within (sector_start_deg, sector_start_deg + 360] degrees, got -90");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = 0, c.sectorStop = deg2rad(361); }),
+              "sector_stop_deg: must be within (sector_start_deg, sector_start_deg + 360] degrees, got 361");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.motorStepTime = -0.5; }), "motor_step_time: must be within [0, 10] s, got -0.5");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxPingRate = 0; }), "max_ping_rate: must be within [0.001, 1000] Hz, got 0");
+    // A sector through the stern (170° → 190°) is valid.
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = deg2rad(170), c.sectorStop = deg2rad(190); }), "");
+    MsisConfig bad;
+    bad.step = -1;
+    EXPECT_THROW(ScanSchedule{bad}, ConfigError);
+}
+
+TEST(MsisConfig, ParsesTheModeByName) {
+    EXPECT_EQ(sonar::parseScanMode("continuous", "mode"), ScanMode::Continuous);
+    EXPECT_EQ(sonar::parseScanMode("sector", "mode"), ScanMode::Sector);
+    try {
+        sonar::parseScanMode("pingpong", "sonars[0].mode");
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_STREQ(e.what(), "sonars[0].mode: expected continuous or sector, got 'pingpong'");
+    }
+}
+
+TEST(MsisConfig, BeamConfigIsOneFlsBeamOfTheSameGeometry) {
+    MsisConfig m;
+    m.maxRange = 30;
+    m.minRange = 1;
+    m.bins = 300;
+    const sonar::FlsConfig f = sonar::beamConfig(m);
+    EXPECT_EQ(f.beams, 1);
+    EXPECT_DOUBLE_EQ(f.fovHorizontal, deg2rad(3));
+    EXPECT_DOUBLE_EQ(f.beamWidth(), deg2rad(3));
+    EXPECT_DOUBLE_EQ(f.apertureVertical, deg2rad(35));
+    EXPECT_EQ(f.bins, 300);
+    EXPECT_DOUBLE_EQ(f.minRange, 1);
+    EXPECT_DOUBLE_EQ(f.maxRange, 30);
+    EXPECT_DOUBLE_EQ(f.binLength(), m.binLength());
+    EXPECT_DOUBLE_EQ(f.frequency, m.frequency);
+    EXPECT_DOUBLE_EQ(f.soundSpeed, m.soundSpeed);
+    EXPECT_NO_THROW(sonar::validate(f));
+    EXPECT_NO_THROW(sonar::validate(sonar::beamConfig(sonar::ping360Config())));
+}
+
+// ---- schedule: angles -------------------------------------------------------
+
+TEST(MsisSchedule, ContinuousStepsStarboardAndWrapsAfterAFullTurn) {
+    ScanSchedule s{MsisConfig{}};  // from -180°, 1.8° a ping
+    const auto a = azimuthsDeg(s, 402);
+    EXPECT_NEAR(a[0], -180.0, 1e-9);
+    EXPECT_NEAR(a[1], -178.2, 1e-9);
+    EXPECT_NEAR(a[50], -90.0, 1e-9);
+    EXPECT_NEAR(a[100], 0.0, 1e-9);
+    EXPECT_NEAR(a[150], 90.0, 1e-9);
+    EXPECT_NEAR(a[199], 178.2, 1e-9);
+    EXPECT_DOUBLE_EQ(a[200], -180.0);  // exactly the first angle again, not 180° − ε
+    EXPECT_NEAR(a[201], -178.2, 1e-9);
+    EXPECT_DOUBLE_EQ(a[400], -180.0);
+    for (double x : a) EXPECT_TRUE(x >= -180.0 && x < 180.0) << x;
+    ScanSchedule t{MsisConfig{}};
+    for (int i = 0; i < 3; ++i) {
+        const auto p = t.next();
+        EXPECT_EQ(p.index, static_cast<std::uint64_t>(i));
+        EXPECT_EQ(p.stepsMoved, i == 0 ? 0 : 1);
+    }
+}
+
+TEST(MsisSchedule, ContinuousFromAnyStartAndAStepThatDoesNotDivideTheCircle) {
+    MsisConfig c;
+    c.sectorStart = deg2rad(90);
+    c.step = deg2rad(45);
+    ScanSchedule s(c);
+    EXPECT_EQ(s.pingsPerScan(), 8u);
+    expectAnglesDeg(azimuthsDeg(s, 10), {90, 135, -180, -135, -90, -45, 0, 45, 90, 135});
+
+    // 0.7°: 514.29 steps a turn; ping 515 is 515 · 0.7 − 360 = 0.5° past the start.
+    c.sectorStart = deg2rad(-180);
+    c.step = deg2rad(0.7);
+    ScanSchedule u(c);
+    EXPECT_EQ(u.pingsPerScan(), 515u);
+    EXPECT_NEAR(rad2deg(u.at(514).azimuth), 179.8, 1e-9);  // -180 + 514 · 0.7
+    EXPECT_NEAR(rad2deg(u.at(515).azimuth), -179.5, 1e-9);
+}
+
+TEST(MsisSchedule, SectorBouncesWithoutRepeatingTheLimits) {
+    MsisConfig c;
+    c.mode = ScanMode::Sector;
+    c.sectorStart = deg2rad(-30);
+    c.sectorStop = deg2rad(30);
+    c.step = deg2rad(10);
+    ScanSchedule s(c);
+    EXPECT_EQ(s.pingsPerScan(), 7u);
+    expectAnglesDeg(azimuthsDeg(s, 15), {-30, -20, -10, 0, 10, 20, 30, 20, 10, 0, -10, -20, -30, -20, -10});
+    for (std::uint64_t k = 1; k < 30; ++k) EXPECT_EQ(s.at(k).stepsMoved, 1) << k;
+}
+
+TEST(MsisSchedule, SectorStopsAtTheLastWholeStepAndMayCrossTheStern) {
+    MsisConfig c;
+    c.mode = ScanMode::Sector;
+    c.sectorStart = 0;
+    c.sectorStop = deg2rad(25);  // 2.5 steps: turns at 20°
+    c.step = deg2rad(10);
+    ScanSchedule s(c);
+    EXPECT_EQ(s.pingsPerScan(), 3u);
+    expectAnglesDeg(azimuthsDeg(s, 7), {0, 10, 20, 10, 0, 10, 20});
+
+    c.sectorStart = deg2rad(170);
+    c.sectorStop = deg2rad(190);  // through the stern; reported wrapped
+    ScanSchedule t(c);
+    expectAnglesDeg(azimuthsDeg(t, 6), {170, -180, -170, -180, 170, -180});
+
+    c.sectorStart = deg2rad(-180);
+    c.sectorStop = deg2rad(180);  // a cable-limited head: 360° there and back
+    c.step = deg2rad(90);
+    ScanSchedule u(c);
+    EXPECT_EQ(u.pingsPerScan(), 5u);
+    expectAnglesDeg(azimuthsDeg(u, 9), {-180, -90, 0, 90, -180, 90, 0, -90, -180});
+}
+
+TEST(MsisSchedule, SectorNarrowerThanAStepKeepsTheHeadStill) {
+    MsisConfig c = timedConfig();
+    c.mode = ScanMode::Sector;
+    c.sectorStart = deg2rad(10);
+    c.sectorStop = deg2rad(11);
+    c.step = deg2rad(1.8);
+    ScanSchedule s(c);
+    EXPECT_EQ(s.pingsPerScan(), 1u);
+    for (int k = 0; k < 4; ++k) {
+        const auto p = s.next();
+        EXPECT_NEAR(rad2deg(p.azimuth), 10.0, 1e-9);
+        EXPECT_EQ(p.stepsMoved, 0);
+        EXPECT_NEAR(p.time, 0.04 * k, 1e-12);  // the echo only: no motor time
+    }
+}
+
+// ---- schedule: times ---------------------------------------------------------
+
+TEST(MsisSchedule, PingsWaitForTheEchoThenTheMotor) {
+    const MsisConfig c = timedConfig();  // 40 ms echo + 10 ms motor
+    ScanSchedule s(c);
+    EXPECT_NEAR(s.interval(1), 0.05, 1e-12);
+    EXPECT_NEAR(s.interval(3), 0.07, 1e-12);
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(s.next().time, 0.05 * k, 1e-12) << k;
+    EXPECT_NEAR(s.at(200).time, 10.0, 1e-9);  // a 360° scan at 1.8° takes 200 × 50 ms
+
+    ScanSchedule late(c, 100.0);
+    EXPECT_NEAR(late.at(0).time, 100.0, 1e-12);
+    EXPECT_NEAR(late.at(3).time, 100.15, 1e-9);
+
+    MsisConfig sector = c;
+    sector.mode = ScanMode::Sector;
+    sector.sectorStart = deg2rad(-10);
+    sector.sectorStop = deg2rad(10);
+    sector.step = deg2rad(5);
+    ScanSchedule sw(sector);
+    for (int k = 0; k < 10; ++k) EXPECT_NEAR(sw.at(k).time, 0.05 * k, 1e-12) << k;  // turning costs a step too
+}
+
+TEST(MsisSchedule, MaxPingRateCapsTheRate) {
+    MsisConfig c = timedConfig();
+    c.maxPingRate = 10.0;  // 100 ms > 50 ms
+    ScanSchedule s(c);
+    EXPECT_NEAR(s.interval(1), 0.1, 1e-12);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(s.next().time, 0.1 * k, 1e-12);
+    // The seed's MSIS at 50 m: 2 · 50 / 1500 = 66.7 ms, which is also the 15 Hz cap.
+    EXPECT_NEAR(ScanSchedule(MsisConfig{}).at(200).time, 200.0 / 15.0, 1e-9);
+    // Ping360 preset: 66.7 ms echo + 6 ms a gradian, below the cap: 400 pings in 29.07 s.
+    EXPECT_NEAR(ScanSchedule(sonar::ping360Config()).at(400).time, 400 * (100.0 / 1500.0 + 0.006), 1e-9);
+}
+
+TEST(MsisSchedule, HeadPoseTurnsTheSonarToStarboard) {
+    const Pose mounted(1, 2, 3, 0, 0, 0);
+    const Pose head = sonar::headPose(mounted, deg2rad(90));  // to starboard: −y in a level, east-facing frame
+    EXPECT_NEAR(head.Pos().X(), 1, 1e-12);
+    EXPECT_NEAR(head.Pos().Z(), 3, 1e-12);
+    const Vec3 fwd = head.Rot().RotateVector(Vec3(1, 0, 0));
+    EXPECT_NEAR(fwd.X(), 0, 1e-12);
+    EXPECT_NEAR(fwd.Y(), -1, 1e-12);
+    // A vehicle facing north (yaw +90° in ENU) with the head at +90° looks east.
+    const Vec3 east = sonar::headPose(Pose(0, 0, 0, 0, 0, deg2rad(90)), deg2rad(90)).Rot().RotateVector(Vec3(1, 0, 0));
+    EXPECT_NEAR(east.X(), 1, 1e-12);
+    EXPECT_NEAR(east.Y(), 0, 1e-12);
+    EXPECT_NEAR(sonar::wrapAzimuth(kPi), -kPi, 1e-15);
+    EXPECT_NEAR(sonar::wrapAzimuth(3 * kPi / 2), -kPi / 2, 1e-12);
+}
+
+// ---- a 360° scan of the grid of posts (scenes/demo_msis) -----------------------
+
+TEST(MsisRender, A360ScanFindsEachNearPostAtItsRangeAndBearing) {
+    const MsisConfig m;  // 3° × 35°, 500 bins, 0.5–50 m, 1.8° steps from -180°
+    const sonar::FlsConfig beam = sonar::beamConfig(m);
+    const scene::Scene scene =
+        scene::loadSdfWorld(SONARSIM_SOURCE_DIR "/scenes/demo_msis/world.sdf", scene::ResourceResolver());
+    daemon::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), beam);
+
+    // The vehicle at (0, 0, 2.7), the MSIS 0.3 m above it: the sonar at
+    // (0, 0, 3) (scenes/demo_msis/README.md). The vehicle is yawed 18° (ten
+    // steps) so that the scene is not mirror-symmetric in the sonar frame:
+    // a port/starboard mix-up would point the beams between posts.
+    const Pose mounted = Pose(0, 0, 2.7, 0, 0, deg2rad(18)) * Pose(0, 0, 0.3, 0, 0, 0);
+    const double sonarZ = 3.0, postRadius = 0.15;
+    const auto binOf = [&](double r) { return static_cast<int>(std::floor((r - m.minRange) / m.binLength())); };
+    // A post's bearing in the sonar frame (before the head turns), positive to starboard.
+    const auto bearingOf = [&](double x, double y) {
+        const Vec3 v = mounted.Rot().RotateVectorReverse(Vec3(x, y, sonarZ) - mounted.Pos());
+        return std::atan2(-v.Y(), v.X());
+    };
+
+    ScanSchedule schedule(m);
+    const std::uint64_t n = schedule.pingsPerScan();
+    ASSERT_EQ(n, 200u);
+    std::vector<double> azimuth(n);
+    std::vector<int> first(n, -1);
+    for (std::uint64_t k = 0; k < n; ++k) {
+        const sonar::ScanPing p = schedule.next();
+        const sonar::SonarFrame f = pipeline.ping(sonar::headPose(mounted, p.azimuth), p.time);
+        ASSERT_EQ(f.beams(), 1u);
+        ASSERT_EQ(f.bins(), 500u);
+        EXPECT_DOUBLE_EQ(f.timestamp, p.time);
+        azimuth[k] = p.azimuth;
+        for (size_t b = 0; b < f.bins(); ++b)
+            if (f.data[b] > 0) {
+                first[k] = static_cast<int>(b);
+                break;
+            }
+    }
+    const auto pingNearest = [&](double bearing) {
+        std::uint64_t best = 0;
+        for (std::uint64_t k = 1; k < n; ++k)
+            if (std::abs(sonar::wrapAzimuth(azimuth[k] - bearing)) < std::abs(sonar::wrapAzimuth(azimuth[best] - bearing)))
+                best = k;
+        return best;
+    };
+
+    // The 8 posts of the first ring, in the world (ENU).
+    const double ring[8][2] = {{4, 0}, {4, 4}, {0, 4}, {-4, 4}, {-4, 0}, {-4, -4}, {0, -4}, {4, -4}};
+    for (const auto& post : ring) {
+        const double x = post[0], y = post[1];
+        const double bearing = bearingOf(x, y);
+        const double range = std::hypot(x - mounted.Pos().X(), y - mounted.Pos().Y()) - postRadius;
+        const std::string where = "post (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+
+        // The ping that points at the post sees it first, at its range.
+        const std::uint64_t k = pingNearest(bearing);
+        EXPECT_LE(std::abs(sonar::wrapAzimuth(azimuth[k] - bearing)), m.step / 2 + 1e-9) << where;
+        EXPECT_NEAR(first[k], binOf(range), 1) << where << ": ping " << k << " at " << rad2deg(azimuth[k]) << "°";
+
+        // The pings that see it (a first return within 0.3 m of its range)
+        // are centred on its bearing, within one step.
+        double sum = 0;
+        int count = 0;
+        for (std::uint64_t j = 0; j < n; ++j) {
+            const double d = sonar::wrapAzimuth(azimuth[j] - bearing);
+            if (std::abs(d) > deg2rad(10) || first[j] < 0) continue;
+            if (first[j] >= binOf(range) - 1 && first[j] <= binOf(range + 0.3)) {
+                sum += d;
+                ++count;
+            }
+        }
+        if (count == 0) {
+            ADD_FAILURE() << where << ": no ping within 10° sees it";
+            continue;
+        }
+        EXPECT_LE(std::abs(sum / count), m.step) << where << ": mean offset " << rad2deg(sum / count) << "°";
+        // A 3° beam over a post 2 × asin(0.15 / r) wide: at most 5 pings of 1.8° see it.
+        EXPECT_LE(count, 5) << where;
+    }
+
+    // Between the posts (12.6° either side of each side post of ring 1) no
+    // post lies in the beam: nothing comes back before the second ring
+    // (7.85 m), and the first return is the seabed entering the beam's
+    // lower edge, at 3 / sin 17.5° = 9.98 m.
+    const double seabed = sonarZ / std::sin(m.apertureVertical / 2);
+    const double secondRing = 8.0 - postRadius;
+    for (const auto& side : {ring[0], ring[2], ring[4], ring[6]})
+        for (double offset : {-12.6, 12.6}) {
+            const double between = sonar::wrapAzimuth(bearingOf(side[0], side[1]) + deg2rad(offset));
+            const std::uint64_t k = pingNearest(between);
+            EXPECT_NEAR(rad2deg(azimuth[k]), rad2deg(between), 1e-6);
+            EXPECT_GE(first[k], binOf(secondRing)) << "ping " << k << " at " << rad2deg(azimuth[k]) << "°";
+            EXPECT_NEAR(first[k], binOf(seabed), 1) << "ping " << k << " at " << rad2deg(azimuth[k]) << "°";
+        }
+}

@@ -1,0 +1,200 @@
+"""An emulated Ping360 on a pseudo-terminal, driven by the real client (brping 0.2.5, unchanged).
+
+The scene is scenes/demo_msis: posts every 4 m on a 5 × 5 grid (centre cell free), radius 0.15 m
+(its README). The grid is symmetric, so the vehicle stands off its centre, at HEAD, for the scan to
+show which side is which; the head is 3 m above the seabed.
+"""
+
+import math
+import os
+import time
+
+import pytest
+from brping import Ping360, definitions
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+POSTS = [(x, y) for x in (-8, -4, 0, 4, 8) for y in (-8, -4, 0, 4, 8) if (x, y) != (0, 0)]
+POST_RADIUS = 0.15
+HEAD = (0.5, 1.0)  # m, the head in the world (ENU), level, facing +x
+INNER_RING = [(x, y) for x, y in POSTS if abs(x) <= 4 and abs(y) <= 4]
+SAMPLES = 500
+RANGE = 10.0   # m
+SOUND_SPEED = 1500.0
+# range = sample_period · 25 ns · samples · c / 2 (device-protocols.md §1.3)
+SAMPLE_PERIOD = round(2 * RANGE / (SAMPLES * SOUND_SPEED * 25e-9))
+BIN = SAMPLE_PERIOD * 25e-9 * SOUND_SPEED / 2  # m a sample
+
+
+def bearing_grad(x, y):
+    """The head angle (gradians, + starboard, 0 forward = +x) that points from HEAD at (x, y)."""
+    return math.degrees(math.atan2(-(y - HEAD[1]), x - HEAD[0])) % 360 / 0.9
+
+
+BEAM_HALF_WIDTH = math.radians(1.0)  # the Ping360's 2° beam (sonar::ping360Config)
+
+
+def ray_hit(bearing, x, y):
+    """Distance from HEAD along the horizontal ray at `bearing` (rad, + starboard) to the post at
+    (x, y), or None if it misses."""
+    ux, uy = math.cos(bearing), -math.sin(bearing)
+    dx, dy = x - HEAD[0], y - HEAD[1]
+    along, across = dx * ux + dy * uy, dx * uy - dy * ux
+    if along <= 0 or abs(across) >= POST_RADIUS:
+        return None
+    return along - math.sqrt(POST_RADIUS ** 2 - across ** 2)
+
+
+def expected_first_return(angle):
+    """What the beam at `angle` (gradians) must see within RANGE, from geometry alone: the range (m)
+    of the nearest post surface inside the beam, None for none, or "unsure" where a post grazes
+    the beam's edge. The nearest point of a post is towards its centre if that bearing is inside
+    the beam, else on the beam's edge ray nearer to it."""
+    b = math.radians(angle * 0.9)
+    nearest, grazing = None, math.inf  # grazing: the nearest post that grazes the beam's edge
+    for x, y in POSTS:
+        centre = math.atan2(-(y - HEAD[1]), x - HEAD[0])
+        offset = math.remainder(centre - b, 2 * math.pi)
+        d = math.hypot(x - HEAD[0], y - HEAD[1])
+        if d - POST_RADIUS > RANGE or abs(offset) > math.pi / 2:
+            continue
+        if abs(offset) <= BEAM_HALF_WIDTH:
+            r = d - POST_RADIUS
+        else:
+            r = ray_hit(b + math.copysign(BEAM_HALF_WIDTH, offset), x, y)
+        # Within 5 cm of the beam's edge either way, the renderer's pixels decide.
+        edge_gap = d * math.sin(abs(offset) - BEAM_HALF_WIDTH) - POST_RADIUS
+        if abs(edge_gap) < 0.05 or (r is not None and r > RANGE):
+            grazing = min(grazing, d - POST_RADIUS)
+        elif r is not None:
+            nearest = r if nearest is None else min(nearest, r)
+    # A grazing post behind the nearest hit is in its shadow and changes nothing.
+    return "unsure" if grazing < (RANGE if nearest is None else nearest) else nearest
+
+
+def assert_sees_what_geometry_says(angle, data):
+    expected = expected_first_return(angle)
+    if expected == "unsure":
+        return False
+    r = first_return(data)
+    if expected is None:
+        assert r is None, (angle, r)
+    else:
+        assert r is not None and abs(r - expected) <= 1.5 * BIN, (angle, r, expected)
+    return True
+
+
+@pytest.fixture
+def ping360(daemon, tmp_path):
+    link = tmp_path / "ping360"
+    cfg = tmp_path / "heads.yaml"
+    cfg.write_text(f"""
+scene: {ROOT}/scenes/demo_msis/world.sdf
+vehicle_pose: {{xyz: [{HEAD[0]}, {HEAD[1]}, 2.7], rpy_deg: [0, 0, 0]}}
+heads:
+  - name: ping360
+    type: ping360
+    mount: {{xyz: [0, 0, 0.3]}}
+    listen: pty://{link}
+""")
+    daemon("--config", cfg)
+    deadline = time.monotonic() + 10  # the pty opens just after the TCP listener the fixture waits for
+    while not os.path.islink(link) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    p = Ping360()
+    p.connect_serial(str(link), 115200)
+    assert p.initialize()
+    p.set_number_of_samples(SAMPLES)
+    p.set_sample_period(SAMPLE_PERIOD)
+    yield p
+    p.iodev.close()
+
+
+def first_return(data):
+    """The range (m) of the first sample with an echo, or None."""
+    i = next((i for i, v in enumerate(data) if v > 0), None)
+    return None if i is None else (i + 0.5) * BIN
+
+
+def test_initialize_finds_a_ping360(ping360):
+    info = ping360.get_device_information()
+    assert info["device_type"] == 2
+    assert (info["firmware_version_major"], info["firmware_version_minor"]) == (3, 3)
+    version = ping360.get_protocol_version()
+    assert version["version_major"] == 1
+
+
+def test_a_full_sweep_shows_the_posts_where_they_stand(ping360):
+    scan = {}
+    for angle in range(400):
+        m = ping360.transmitAngle(angle)
+        assert m is not None and m.message_id == definitions.PING360_DEVICE_DATA
+        assert (m.angle, m.number_of_samples, len(m.data)) == (angle, SAMPLES, SAMPLES)
+        scan[angle] = bytes(m.data)
+    # Every beam sees what the geometry says: the posts at their ranges and bearings, and
+    # nothing between them (the seabed is beyond the beam's lower edge: 3 m down at 12.5°, 13.5 m).
+    checked = [angle for angle in range(400) if assert_sees_what_geometry_says(angle, scan[angle])]
+    assert len(checked) > 300
+    for x, y in INNER_RING:  # each post of the inner ring among them, on its own bearing
+        assert round(bearing_grad(x, y)) % 400 in checked
+
+
+def test_settings_are_taken_and_reported(ping360):
+    ping360.set_gain_setting(1)
+    ping360.set_transmit_frequency(800)
+    angle = round(bearing_grad(4, -4))  # the post at (4, −4), to starboard
+    ping360.set_angle(angle)
+    m = ping360.transmit()
+    assert (m.gain_setting, m.transmit_frequency, m.angle, m.sample_period) == (1, 800, angle, SAMPLE_PERIOD)
+    assert assert_sees_what_geometry_says(angle, bytes(m.data))
+    assert first_return(bytes(m.data)) is not None
+
+
+def test_auto_transmit_streams_a_sector_until_motor_off(ping360):
+    ping360.control_auto_transmit(1, 0, 32, SAMPLE_PERIOD, 740, SAMPLES, 0, 100, 10, 0)
+    angles = []
+    while len(angles) < 15:
+        m = ping360.wait_message([definitions.PING360_AUTO_DEVICE_DATA], 4.0)
+        assert m is not None, "no auto_device_data"
+        assert (m.start_angle, m.stop_angle, m.num_steps) == (0, 100, 10)
+        angles.append(m.angle)
+        assert_sees_what_geometry_says(m.angle, bytes(m.data))
+    # A sector sweep: 0, 10, ..., 100, then back.
+    assert angles[:15] == [0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 90, 80, 70, 60]
+    ping360.control_motor_off()
+    ack = ping360.wait_message([definitions.COMMON_ACK], 4.0)
+    assert ack is not None and ack.acked_id == definitions.PING360_MOTOR_OFF
+    # The stream stops: what is still in flight drains, then nothing.
+    while ping360.wait_message([definitions.PING360_AUTO_DEVICE_DATA], 0.5) is not None:
+        pass
+    assert ping360.wait_message([definitions.PING360_AUTO_DEVICE_DATA], 1.0) is None
+
+
+def frame(message_id, payload=b""):
+    """A Ping protocol frame built by hand (device-protocols.md §1.1)."""
+    header = b"BR" + len(payload).to_bytes(2, "little") + message_id.to_bytes(2, "little") + b"\0\0"
+    body = header + payload
+    return body + (sum(body) & 0xFFFF).to_bytes(2, "little")
+
+
+@pytest.mark.parametrize("junk", [
+    b"\x00\xff garbage BR\x01",                        # junk, and a false start
+    frame(6, b"\x05\x00")[:-1] + b"\x00",              # a wrong checksum
+    frame(2601, b"\x01\x00")[:7],                      # a truncated frame
+])
+def test_junk_is_skipped_and_the_head_keeps_serving(ping360, junk):
+    ping360.iodev.write(junk)
+    assert ping360.initialize()
+    assert ping360.transmitAngle(0).number_of_samples == SAMPLES
+
+
+def test_unknown_ids_and_bad_values_get_a_nack(ping360):
+    ping360.iodev.write(frame(4242))
+    nack = ping360.wait_message([definitions.COMMON_NACK], 4.0)
+    assert nack is not None and nack.nacked_id == 4242
+    assert "unknown message id 4242" in bytes(nack.nack_message).decode()
+    reply = ping360.set_number_of_samples(1300)  # outside 200..1200
+    assert reply.message_id == definitions.COMMON_NACK
+    assert "number_of_samples 1300 outside 200..1200" in bytes(reply.nack_message).decode()
+    # Refused, it changed nothing.
+    m = ping360.transmit()
+    assert m.message_id == definitions.PING360_DEVICE_DATA and m.number_of_samples == SAMPLES
