@@ -47,10 +47,12 @@ add_library(sonarsim_core STATIC
   src/daemon/render_thread.cpp
   src/daemon/session.cpp
   src/daemon/head_session.cpp
+  src/daemon/discovery_responder.cpp
   src/daemon/server.cpp
   src/heads/native/native_codec.cpp
   src/heads/ping360/ping_protocol.cpp
   src/heads/ping360/ping360_head.cpp
+  src/heads/ping360/discovery.cpp
   src/io/endpoint.cpp
   src/io/listeners.cpp
 )

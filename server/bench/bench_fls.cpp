@@ -5,6 +5,9 @@
 // rough seabed mesh, the size of the scene Stonefish was timed on. Then error
 // against run time: the demo sonar over a flat seabed, whose returns are
 // known in closed form, rendered at 1/4 to 2× the automatic resolution.
+// Last, one Ping360 ping (a single beam, as the daemon renders it for an
+// emulated head, then quantised and encoded as device_data) over two full
+// sweeps of the MSIS demo scene.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -15,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -28,7 +32,10 @@
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
+#include "heads/ping360/ping360_head.hpp"
 #include "sonar/forward_looking_sonar.hpp"
+#include "sonar/msis_config.hpp"
+#include "sonar/scan_schedule.hpp"
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
@@ -249,6 +256,80 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
     return out;
 }
 
+// One Ping360 ping, as the daemon makes it for an emulated head: the head
+// takes a transducer message (transmit = 1) for the angle, the daemon
+// renders the one-beam FlsConfig of its order at headPose(sonar, azimuth),
+// and the head turns the frame into device_data (u8 quantisation and the
+// Ping frame). The head turns 1 gradian per ping through full sweeps.
+const char* const kPing360Stages[] = {"render", "readback", "binning", "encoding", "end_to_end"};
+constexpr int kGradians = 400;
+constexpr int kPing360Warmup = 20, kPing360Sweeps = 2;
+constexpr double kPing360TargetMs = 1.0;  // end to end, median, 2 CPU cores, llvmpipe
+constexpr double kPaperMsisBeamMs = 8.5;  // the seed paper, per MSIS beam, on a GPU
+
+struct Ping360Result {
+    double range;          // m, the beam's max range
+    int samplePeriod;      // 25 ns ticks in the transducer message
+    std::string views;
+    double echoFraction;   // of timed pings whose device_data has a non-zero sample
+    Summary stages[5];
+};
+
+Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc, gl::HeadlessContext& context,
+                          double range) {
+    namespace p360 = heads::ping360;
+    sonar::FlsConfig beam = sonar::beamConfig(sonar::ping360Config());
+    beam.bins = 1200;
+    beam.minRange = 0.0;
+    beam.maxRange = range;
+    const daemon::HeadSpec head;  // the daemon's default dB window
+    p360::Ping360Head device(beam.soundSpeed, head.dbMin, head.dbMax);
+    // The sample period that gives `range` over 1200 samples: R = sp · 25 ns · n · c / 2.
+    const int samplePeriod = int(std::lround(2.0 * range / (25e-9 * beam.bins * beam.soundSpeed)));
+    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, beam);
+    // The demo_msis vehicle, level at (0, 0, 2.7), with the head 0.3 m above.
+    const Pose sonarPose = Pose(0, 0, 2.7, 0, 0, 0) * Pose(0, 0, 0.3, 0, 0, 0);
+    std::vector<double> samples[5];
+    int echoes = 0;
+    using Clock = std::chrono::steady_clock;
+    for (int i = -kPing360Warmup; i < kPing360Sweeps * kGradians; ++i) {
+        p360::Transducer t;
+        t.mode = 1;
+        t.angle = std::uint16_t((i + kGradians) % kGradians);
+        t.transmitDuration = 32;
+        t.samplePeriod = std::uint16_t(samplePeriod);
+        t.transmitFrequency = std::uint16_t(std::lround(beam.frequency / 1e3));
+        t.numberOfSamples = std::uint16_t(beam.bins);
+        t.transmit = 1;
+        const p360::Reaction asked = device.handle(p360::message(t));
+        if (!asked.ping) throw std::runtime_error("ping360 bench: the head refused the transducer message");
+        daemon::StageTimings st;
+        const sonar::SonarFrame frame =
+            pipeline.ping(sonar::headPose(sonarPose, asked.ping->azimuth), 0.0, &st);
+        const auto t0 = Clock::now();
+        const p360::Reaction done = device.onFrame(frame);
+        const double encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        if (done.bytes.empty()) throw std::runtime_error("ping360 bench: the head sent no device_data");
+        if (i < 0) continue;
+        p360::Parser parser;
+        parser.feed(done.bytes.data(), done.bytes.size());
+        const auto reply = parser.next();
+        if (!reply || reply->id != p360::id::DeviceData) throw std::runtime_error("ping360 bench: no device_data frame");
+        const std::string data = p360::DeviceData::decode(reply->payload).data;
+        echoes += std::any_of(data.begin(), data.end(), [](char c) { return c != 0; });
+        samples[0].push_back(st.renderMs);
+        samples[1].push_back(st.readbackMs);
+        samples[2].push_back(st.binningMs);
+        samples[3].push_back(encodeMs);
+        samples[4].push_back(st.totalMs + encodeMs);
+    }
+    Ping360Result r{range, samplePeriod, "", double(echoes) / samples[0].size(), {}};
+    for (const auto& v : pipeline.sonar().views())
+        r.views += (r.views.empty() ? "" : " + ") + std::to_string(v.width) + "x" + std::to_string(v.height);
+    for (int s = 0; s < 5; ++s) r.stages[s] = summarise(samples[s]);
+    return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -278,6 +359,10 @@ int main(int argc, char** argv) {
             timeScene("rough seabed, 57.8k triangles", writeRoughSeabedWorld(roughDir), rc, *context, frames, warmup)};
         fs::remove_all(roughDir);
         const std::vector<Accuracy> sweep = accuracySweep(rc, *context, std::max(20, frames / 4));
+        const fs::path msisScene = daemon::defaultSceneDir() / "demo_msis" / "world.sdf";
+        const scene::Scene msisWorld = scene::loadSdfWorld(msisScene, scene::ResourceResolver(rc.resourcePaths));
+        std::vector<Ping360Result> ping360;
+        for (double range : {10.0, 50.0}) ping360.push_back(timePing360(msisWorld, rc, *context, range));
 
         const auto& info = context->info();
         const auto& s = rc.sonars[0].fls;
@@ -335,6 +420,48 @@ int main(int argc, char** argv) {
                                           {"energy_relative_error", a.energyError},
                                           {"wall_edge_error_beams", a.wallEdgeErrorBeams}, {"median_ms", a.medianMs}});
         }
+        md << "\n## Ping360 ping (" << shownPath(msisScene) << ", " << msisWorld.triangles << " triangles)\n\n"
+           << "One ping of an emulated Ping360 as the daemon makes it: a single " << rad2deg(sonar::ping360Config().beamWidth)
+           << "° × " << rad2deg(sonar::ping360Config().apertureVertical)
+           << "° beam of 1200 bins from 0 m, rendered with the head turned by `headPose` 1 gradian per ping from "
+              "the sonar at (0, 0, 3), level, then quantised and encoded as `device_data` by `Ping360Head::onFrame` "
+              "(the encoding stage). "
+           << kPing360Sweeps << " full sweeps of " << kGradians << " pings after " << kPing360Warmup
+           << " warm-up. End to end is the pipeline's total plus encoding.\n\n"
+           << "Target: end to end ≤ " << kPing360TargetMs << " ms median on 2 CPU cores with llvmpipe (the seed "
+              "paper took " << kPaperMsisBeamMs << " ms per MSIS beam on a GPU).\n\n"
+           << "Compute time only: the daemon's realistic timing (motor step, the 2R/c listen, the line rate) is not "
+              "included here.\n";
+        for (const auto& r : ping360) {
+            nlohmann::json stages;
+            md << "\n### max range " << r.range << " m (sample_period " << r.samplePeriod << "; views " << r.views
+               << "; pings with an echo " << std::lround(100 * r.echoFraction) << "%)\n\n"
+               << "| stage | median ms | p95 ms | mean ms |\n|---|---|---|---|\n";
+            for (int k = 0; k < 5; ++k) {
+                stages[kPing360Stages[k]] = {{"median_ms", r.stages[k].median}, {"p95_ms", r.stages[k].p95}, {"mean_ms", r.stages[k].mean}};
+                char row[128];
+                std::snprintf(row, sizeof row, "| %s | %.3f | %.3f | %.3f |\n", kPing360Stages[k], r.stages[k].median,
+                              r.stages[k].p95, r.stages[k].mean);
+                md << row;
+            }
+            const bool met = r.stages[4].median <= kPing360TargetMs;
+            md << "\nEnd to end median " << (met ? "meets" : "misses") << " the " << kPing360TargetMs << " ms target.\n";
+            j["ping360"]["ranges"].push_back({{"max_range", r.range}, {"sample_period", r.samplePeriod}, {"views", r.views},
+                                              {"echo_fraction", r.echoFraction}, {"stages", stages},
+                                              {"meets_target", met}});
+        }
+        j["ping360"]["scene"] = shownPath(msisScene);
+        j["ping360"]["triangles"] = msisWorld.triangles;
+        j["ping360"]["sonar_pose"] = {0, 0, 3, 0, 0, 0};
+        j["ping360"]["beam"] = {{"width_deg", rad2deg(sonar::ping360Config().beamWidth)},
+                                {"aperture_deg", rad2deg(sonar::ping360Config().apertureVertical)},
+                                {"bins", 1200}, {"min_range", 0.0}};
+        j["ping360"]["step_gradians"] = 1;
+        j["ping360"]["pings"] = kPing360Sweeps * kGradians;
+        j["ping360"]["warmup"] = kPing360Warmup;
+        j["ping360"]["target"] = {{"end_to_end_median_ms", kPing360TargetMs}, {"cores", 2}, {"gl", "llvmpipe"},
+                                  {"paper_ms_per_msis_beam_gpu", kPaperMsisBeamMs}};
+        j["ping360"]["note"] = "compute time only: the daemon's motor step, 2R/c listen and line rate are not included";
         fs::create_directories(outDir);
         std::ofstream(fs::path(outDir) / "fls.json") << j.dump(2) << "\n";
         std::ofstream(fs::path(outDir) / "fls.md") << md.str();

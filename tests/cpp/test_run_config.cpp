@@ -101,8 +101,18 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
               "listen: tcp://0.0.0.0:4750 is reachable beyond this machine; pass --allow-remote (or "
               "allow_remote: true) to serve it");
     EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://0.0.0.0:4750\nallow_remote: true\n"), "");
-    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: udp://1.2.3.4:5\n"),
-              "listen: 'udp://1.2.3.4:5': unknown scheme 'udp' (expected tcp, serial or pty)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: udp://127.0.0.1:5\n"),
+              "listen: udp://127.0.0.1:5: the native protocol is served on tcp://, serial:// and pty://");
+    EXPECT_EQ(yamlError("scene: x.sdf\nlisten: ftp://1.2.3.4:5\n"),
+              "listen: 'ftp://1.2.3.4:5': unknown scheme 'ftp' (expected tcp, udp, serial or pty)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{listen: udp://0.0.0.0:12345}]\n"),
+              "heads[0].listen: udp://0.0.0.0:12345 is reachable beyond this machine; pass --allow-remote (or "
+              "allow_remote: true) to serve it");
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{listen: tcp://127.0.0.1:1}]\n"),
+              "heads[0].listen: tcp://127.0.0.1:1: a Ping360 is served on udp://, serial:// or pty://");
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: ping1d, listen: udp://127.0.0.1:1}]\n"),
+              "FILE: heads[0].type: only 'ping360' is supported, got 'ping1d'");
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{}]\n"), "heads[0].listen: a head needs a line: udp://, serial:// or pty://");
     EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://127.0.0.1:99999\n"),
               "listen: 'tcp://127.0.0.1:99999': port '99999' is not a number within [0, 65535]");
     EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "FILE: vehicle_pose: must be finite (got NaN or infinity)");

@@ -7,6 +7,8 @@ show which side is which; the head is 3 m above the seabed.
 
 import math
 import os
+import re
+import socket
 import time
 
 import pytest
@@ -83,9 +85,11 @@ def assert_sees_what_geometry_says(angle, data):
     return True
 
 
-@pytest.fixture
-def ping360(daemon, tmp_path):
+def start_head(daemon, tmp_path, transport, timing="fast"):
+    """A daemon serving one Ping360 on `transport` ("pty" or "udp"), with `timing` ("fast" or
+    "realistic"); returns (the head's address: a pty link path or (host, port), the discovery port)."""
     link = tmp_path / "ping360"
+    listen = f"pty://{link}" if transport == "pty" else "udp://127.0.0.1:0"
     cfg = tmp_path / "heads.yaml"
     cfg.write_text(f"""
 scene: {ROOT}/scenes/demo_msis/world.sdf
@@ -94,14 +98,37 @@ heads:
   - name: ping360
     type: ping360
     mount: {{xyz: [0, 0, 0.3]}}
-    listen: pty://{link}
+    listen: {listen}
+    discovery: udp://127.0.0.1:0
+    timing: {timing}
+    baud: 115200
 """)
     daemon("--config", cfg)
-    deadline = time.monotonic() + 10  # the pty opens just after the TCP listener the fixture waits for
-    while not os.path.islink(link) and time.monotonic() < deadline:
+    # The heads open just after the TCP listener the fixture waits for.
+    deadline = time.monotonic() + 10
+    while "answers discovery on" not in daemon.output() and time.monotonic() < deadline:
         time.sleep(0.05)
+    out = daemon.output()
+    discovery = re.search(r"answers discovery on udp://127\.0\.0\.1:(\d+)", out)
+    if transport == "pty":
+        return str(link), int(discovery.group(1))
+    head = re.search(r"\(Ping360\) on udp://127\.0\.0\.1:(\d+)", out)
+    return ("127.0.0.1", int(head.group(1))), int(discovery.group(1))
+
+
+def connect(transport, address):
     p = Ping360()
-    p.connect_serial(str(link), 115200)
+    if transport == "pty":
+        p.connect_serial(address, 115200)
+    else:
+        p.connect_udp(*address)
+    return p
+
+
+@pytest.fixture(params=["pty", "udp"])
+def ping360(request, daemon, tmp_path):
+    address, _ = start_head(daemon, tmp_path, request.param)
+    p = connect(request.param, address)
     assert p.initialize()
     p.set_number_of_samples(SAMPLES)
     p.set_sample_period(SAMPLE_PERIOD)
@@ -182,13 +209,13 @@ def frame(message_id, payload=b""):
     frame(2601, b"\x01\x00")[:7],                      # a truncated frame
 ])
 def test_junk_is_skipped_and_the_head_keeps_serving(ping360, junk):
-    ping360.iodev.write(junk)
+    ping360.write(junk)
     assert ping360.initialize()
     assert ping360.transmitAngle(0).number_of_samples == SAMPLES
 
 
 def test_unknown_ids_and_bad_values_get_a_nack(ping360):
-    ping360.iodev.write(frame(4242))
+    ping360.write(frame(4242))
     nack = ping360.wait_message([definitions.COMMON_NACK], 4.0)
     assert nack is not None and nack.nacked_id == 4242
     assert "unknown message id 4242" in bytes(nack.nack_message).decode()
@@ -198,3 +225,51 @@ def test_unknown_ids_and_bad_values_get_a_nack(ping360):
     # Refused, it changed nothing.
     m = ping360.transmit()
     assert m.message_id == definitions.PING360_DEVICE_DATA and m.number_of_samples == SAMPLES
+
+
+def test_discovery_answers_like_a_ping360(daemon, tmp_path):
+    _, port = start_head(daemon, tmp_path, "udp")
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.settimeout(5)
+        s.sendto(b"Hello?", ("127.0.0.1", port))  # not a discovery: no answer
+        s.sendto(b"Discovery", ("127.0.0.1", port))
+        reply, _ = s.recvfrom(1024)
+    lines = reply.decode().split("\r\n")
+    assert lines[0] == "SONAR PING360" and lines[1] == "Blue Robotics"
+    assert lines[3] == "IP Address:- 127.000.000.001" and lines[4] == ""
+
+
+@pytest.mark.parametrize("transport", ["pty", "udp"])
+def test_realistic_timing_waits_for_the_motor_the_echo_and_the_line(daemon, tmp_path, transport):
+    address, _ = start_head(daemon, tmp_path, transport, timing="realistic")
+    p = connect(transport, address)
+    assert p.initialize()
+    p.set_number_of_samples(SAMPLES)
+    p.set_sample_period(SAMPLE_PERIOD)
+    p.transmitAngle(0)
+    start = time.monotonic()
+    for angle in range(20, 220, 20):  # 10 pings, 20 gradians apart
+        assert p.transmitAngle(angle).angle == angle
+    elapsed = time.monotonic() - start
+    # Per ping: the motor, 6 ms a gradian (ping-viewer's 400 grad / 2400 ms); the echo, 2R/c;
+    # on a pty the reply's 10 + 14 + SAMPLES bytes at 10 bits a byte and 115200 baud.
+    per_ping = 20 * 2.4 / 400 + 2 * RANGE / SOUND_SPEED + (transport == "pty") * (24 + SAMPLES) * 10 / 115200
+    assert elapsed >= 10 * per_ping * 0.95
+    p.iodev.close()
+
+
+def test_reopening_the_port_is_a_break_that_stops_auto_transmit(daemon, tmp_path):
+    import serial
+
+    address, _ = start_head(daemon, tmp_path, "pty")
+    p = connect("pty", address)
+    assert p.initialize()
+    p.control_auto_transmit(1, 0, 32, SAMPLE_PERIOD, 740, SAMPLES, 0, 399, 1, 0)
+    assert p.wait_message([definitions.PING360_AUTO_DEVICE_DATA], 4.0) is not None
+    p.iodev.close()
+    time.sleep(0.5)  # closed: the daemon's reads fail, as a line's would in a break
+    # A plain reopen, without the break and 'U' brping sends: nothing is streamed any more.
+    with serial.Serial(address, 115200, timeout=1.5) as port:
+        port.reset_input_buffer()
+        data = port.read(4096)
+    assert b"BR" not in data

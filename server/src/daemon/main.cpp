@@ -12,6 +12,7 @@
 #include <asio.hpp>
 
 #include "daemon/cli.hpp"
+#include "daemon/discovery_responder.hpp"
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/render_thread.hpp"
 #include "daemon/server.hpp"
@@ -113,11 +114,21 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
     }
     for (std::size_t h = 0; h < config.heads.size(); ++h)
         for (const auto& url : config.heads[h].listen) {
-            listeners.push_back(io::listen(io, io::parseEndpoint(url), [&server, h](std::unique_ptr<io::ByteChannel> c) {
-                server->acceptHead(std::move(c), h);
-            }));
+            const io::Endpoint at = io::parseEndpoint(url);
+            const bool paced = at.kind == io::Endpoint::Kind::Pty;  // a serial port paces itself
+            listeners.push_back(io::listen(
+                io, at, [&server, h, paced](std::unique_ptr<io::ByteChannel> c) { server->acceptHead(std::move(c), h, paced); },
+                io::PtyHangups::Reported));
             std::cout << "head '" << config.heads[h].name << "' (Ping360) on " << listeners.back()->address() << "\n";
         }
+    for (const auto& head : config.heads) {
+        if (head.discovery.empty()) continue;
+        const io::Endpoint at = io::parseEndpoint(head.discovery);
+        listeners.push_back(io::listen(io, at, [host = at.host](std::unique_ptr<io::ByteChannel> c) {
+            std::make_shared<daemon::DiscoveryResponder>(std::move(c), host)->start();
+        }));
+        std::cout << "head '" << head.name << "' answers discovery on " << listeners.back()->address() << "\n";
+    }
     for (const auto& s : config.sonars)
         std::cout << "sonar '" << s.name << "': " << s.fls.beams << " beams x " << s.fls.bins << " bins, "
                   << s.fls.minRange << "-" << s.fls.maxRange << " m, up to " << s.fls.pingRate() << " pings/s\n";

@@ -103,12 +103,25 @@ HeadSpec readHead(const YAML::Node& node, const std::string& at) {
                 for (const auto& url : v) head.listen.push_back(text(url, field));
             else
                 head.listen.push_back(text(v, field));
-        } else if (key == "db_min") head.dbMin = scalar<double>(v, field);
+        } else if (key == "discovery") head.discovery = text(v, field);
+        else if (key == "timing") {
+            const std::string t = text(v, field);
+            if (t != "realistic" && t != "fast") throw ConfigError(field + ": expected realistic or fast, got '" + t + "'");
+            head.realisticTiming = t == "realistic";
+        } else if (key == "baud") head.baud = scalar<unsigned>(v, field);
+        else if (key == "db_min") head.dbMin = scalar<double>(v, field);
         else if (key == "db_max") head.dbMax = scalar<double>(v, field);
         else
-            throw ConfigError(field + ": unknown key (expected name, type, mount, listen, db_min, db_max)");
+            throw ConfigError(field + ": unknown key (expected name, type, mount, listen, discovery, timing, baud, db_min, db_max)");
     }
     return head;
+}
+
+void checkReach(const io::Endpoint& endpoint, const std::string& url, bool allowRemote, const std::string& field) {
+    const bool network = endpoint.kind == io::Endpoint::Kind::Tcp || endpoint.kind == io::Endpoint::Kind::Udp;
+    if (network && !io::isLoopback(endpoint.host) && !allowRemote)
+        throw ConfigError(field + ": " + url + " is reachable beyond this machine; pass --allow-remote "
+                          "(or allow_remote: true) to serve it");
 }
 
 }  // namespace
@@ -213,14 +226,14 @@ void validate(const RunConfig& c) {
         } catch (const std::invalid_argument& e) {
             throw ConfigError(std::string("listen: ") + e.what());
         }
-        if (endpoint.kind == io::Endpoint::Kind::Tcp && !io::isLoopback(endpoint.host) && !c.allowRemote)
-            throw ConfigError("listen: " + url + " is reachable beyond this machine; pass --allow-remote "
-                              "(or allow_remote: true) to serve it");
+        if (endpoint.kind == io::Endpoint::Kind::Udp)
+            throw ConfigError("listen: " + url + ": the native protocol is served on tcp://, serial:// and pty://");
+        checkReach(endpoint, url, c.allowRemote, "listen");
     }
     for (std::size_t i = 0; i < c.heads.size(); ++i) {
         const auto& h = c.heads[i];
         const std::string at = "heads[" + std::to_string(i) + "]";
-        if (h.listen.empty()) throw ConfigError(at + ".listen: a head needs a serial:// or pty:// line");
+        if (h.listen.empty()) throw ConfigError(at + ".listen: a head needs a line: udp://, serial:// or pty://");
         for (const auto& url : h.listen) {
             io::Endpoint endpoint;
             try {
@@ -229,8 +242,22 @@ void validate(const RunConfig& c) {
                 throw ConfigError(at + ".listen: " + e.what());
             }
             if (endpoint.kind == io::Endpoint::Kind::Tcp)
-                throw ConfigError(at + ".listen: " + url + ": a Ping360 is served on serial:// or pty:// lines");
+                throw ConfigError(at + ".listen: " + url + ": a Ping360 is served on udp://, serial:// or pty://");
+            checkReach(endpoint, url, c.allowRemote, at + ".listen");
         }
+        if (!h.discovery.empty()) {
+            io::Endpoint endpoint;
+            try {
+                endpoint = io::parseEndpoint(h.discovery);
+            } catch (const std::invalid_argument& e) {
+                throw ConfigError(at + ".discovery: " + e.what());
+            }
+            if (endpoint.kind != io::Endpoint::Kind::Udp)
+                throw ConfigError(at + ".discovery: " + h.discovery + ": discovery is answered on udp://");
+            checkReach(endpoint, h.discovery, c.allowRemote, at + ".discovery");
+        }
+        if (h.baud < 300 || h.baud > 4000000)
+            throw ConfigError(at + ".baud: must be within [300, 4000000], got " + std::to_string(h.baud));
         if (!isFinite(h.mount)) throw ConfigError(at + ".mount: must be finite (got NaN or infinity)");
         if (!(std::isfinite(h.dbMin) && std::isfinite(h.dbMax) && h.dbMax > h.dbMin))
             throw ConfigError(at + ".db_max: must be finite and above db_min");

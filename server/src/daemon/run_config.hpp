@@ -20,9 +20,15 @@ using sonar::SonarSpec;
 struct HeadSpec {
     std::string name = "ping360";
     Pose mount;  // head (FLU, angle 0 forward) in the vehicle body (FLU)
-    std::vector<std::string> listen;  // serial:///dev/ttyX?baud=N or pty:///PATH
+    std::vector<std::string> listen;  // udp://HOST:PORT, serial:///dev/ttyX?baud=N or pty:///PATH
+    std::string discovery;  // udp://HOST:30303: answer Ping360 discovery for this head's UDP port; "" = none
     double dbMin = -100.0;  // dB: intensity 0
     double dbMax = -20.0;   // dB: intensity 255
+    // Realistic: a reply waits for the motor (6 ms a gradian), the echo
+    // (2R/c) and the line (10 bits a byte at `baud` on a pty; a serial port
+    // paces itself). Fast: as soon as it is rendered.
+    bool realisticTiming = true;
+    unsigned baud = 115200;  // the line rate a pty is paced at
 };
 
 struct RunConfig {

@@ -51,11 +51,19 @@ void Server::accept(std::unique_ptr<io::ByteChannel> channel) {
     session->start();
 }
 
-void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head) {
+void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head, bool paced) {
     const auto& spec = config_.heads.at(head);
-    sonar::FlsConfig beam = sonar::beamConfig(sonar::ping360Config());
+    const sonar::MsisConfig ping360 = sonar::ping360Config();
+    const sonar::FlsConfig beam = sonar::beamConfig(ping360);
+    HeadTiming timing;
+    if (spec.realisticTiming) {
+        timing.motorStepTime = ping360.motorStepTime;
+        timing.echo = true;
+        timing.lineRate = paced ? spec.baud / 10.0 : 0.0;
+    }
     auto session = std::make_shared<HeadSession>(
         nextSession_++, std::move(channel), heads::ping360::Ping360Head(beam.soundSpeed, spec.dbMin, spec.dbMax), beam,
+        timing,
         [this, head](std::uint64_t id, const sonar::FlsConfig& b, double azimuth) {
             renderer_->requestHeadPing(id, head, b, azimuth);
         },

@@ -30,8 +30,8 @@ public:
 
     asio::io_context& io() { return io_; }
     void accept(std::unique_ptr<io::ByteChannel> channel);
-    // A line for heads[head] of the config.
-    void acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head);
+    // A line for heads[head] of the config; `paced`: a pty, which a real line's rate must slow.
+    void acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t head, bool paced);
     void handle(Session& session, const v1::Envelope& message);
     void deliver(Delivery delivery);
     void remove(std::uint64_t session);

@@ -23,9 +23,47 @@ public:
     // (a close with unread input would reset the connection). Else nothing.
     virtual void shutdownSend() = 0;
     virtual std::string peer() const = 0;
-    // A line (serial, pty) has no connection: it carries COBS frames, and
-    // a read error on it is a pause, not an end.
+    // A line (serial, pty, UDP) has no connection: it carries COBS frames,
+    // and a read error on it is a pause, not an end.
     virtual bool isLine() const = 0;
+    // UDP: each write is one datagram, and goes to whoever sent the last one.
+    virtual bool isDatagram() const { return false; }
+};
+
+// A UDP socket as a line: reads are datagrams, and writes answer the sender
+// of the last one (the Ping360 Ethernet convention: one host at a time).
+class UdpChannel final : public ByteChannel {
+public:
+    explicit UdpChannel(asio::ip::udp::socket socket) : socket_(std::move(socket)) {}
+    void asyncReadSome(asio::mutable_buffer buffer, Handler handler) override {
+        socket_.async_receive_from(buffer, from_, [this, handler = std::move(handler)](const std::error_code& ec,
+                                                                                          std::size_t n) {
+            if (!ec) peer_ = from_;
+            handler(ec, n);
+        });
+    }
+    void asyncWrite(asio::const_buffer buffer, Handler handler) override {
+        if (peer_.port() == 0) return asio::post(socket_.get_executor(), [handler, n = buffer.size()] {
+            handler(asio::error::not_connected, n);
+        });
+        socket_.async_send_to(buffer, peer_, std::move(handler));
+    }
+    void close() override {
+        std::error_code ignored;
+        socket_.close(ignored);
+    }
+    void shutdownSend() override {}
+    std::string peer() const override {
+        std::error_code ec;
+        const auto local = socket_.local_endpoint(ec);
+        return "udp://" + local.address().to_string() + ":" + std::to_string(local.port());
+    }
+    bool isLine() const override { return true; }
+    bool isDatagram() const override { return true; }
+
+private:
+    asio::ip::udp::socket socket_;
+    asio::ip::udp::endpoint from_, peer_;
 };
 
 // Any Asio stream: tcp::socket, serial_port, posix::stream_descriptor.

@@ -30,17 +30,17 @@ Endpoint parseEndpoint(const std::string& url) {
     if (scheme == std::string::npos)
         throw std::invalid_argument("'" + url + "': expected tcp://HOST:PORT, serial:///dev/ttyX?baud=N or pty:///PATH");
     const std::string kind = url.substr(0, scheme), rest = url.substr(scheme + 3);
-    if (kind == "tcp") {
-        e.kind = Endpoint::Kind::Tcp;
+    if (kind == "tcp" || kind == "udp") {
+        e.kind = kind == "tcp" ? Endpoint::Kind::Tcp : Endpoint::Kind::Udp;
         std::string host, port;
         if (!rest.empty() && rest[0] == '[') {
             const auto close = rest.find("]:");
-            if (close == std::string::npos) throw std::invalid_argument("'" + url + "': expected tcp://[IPV6]:PORT");
+            if (close == std::string::npos) throw std::invalid_argument("'" + url + "': expected " + kind + "://[IPV6]:PORT");
             host = rest.substr(1, close - 1);
             port = rest.substr(close + 2);
         } else {
             const auto colon = rest.rfind(':');
-            if (colon == std::string::npos) throw std::invalid_argument("'" + url + "': no port (tcp://HOST:PORT)");
+            if (colon == std::string::npos) throw std::invalid_argument("'" + url + "': no port (" + kind + "://HOST:PORT)");
             host = rest.substr(0, colon);
             port = rest.substr(colon + 1);
         }
@@ -64,9 +64,10 @@ Endpoint parseEndpoint(const std::string& url) {
         e.kind = Endpoint::Kind::Pty;
         e.path = rest;
     } else {
-        throw std::invalid_argument("'" + url + "': unknown scheme '" + kind + "' (expected tcp, serial or pty)");
+        throw std::invalid_argument("'" + url + "': unknown scheme '" + kind + "' (expected tcp, udp, serial or pty)");
     }
-    if (e.kind != Endpoint::Kind::Tcp && (e.path.empty() || e.path[0] != '/'))
+    const bool network = e.kind == Endpoint::Kind::Tcp || e.kind == Endpoint::Kind::Udp;
+    if (!network && (e.path.empty() || e.path[0] != '/'))
         throw std::invalid_argument("'" + url + "': expected an absolute path after " + kind + "://");
     return e;
 }
@@ -80,8 +81,9 @@ bool isLoopback(const std::string& host) {
 std::string toString(const Endpoint& e) {
     switch (e.kind) {
         case Endpoint::Kind::Tcp:
-            return "tcp://" + (e.host.find(':') != std::string::npos ? "[" + e.host + "]" : e.host) + ":" +
-                   std::to_string(e.port);
+        case Endpoint::Kind::Udp:
+            return std::string(e.kind == Endpoint::Kind::Tcp ? "tcp://" : "udp://") +
+                   (e.host.find(':') != std::string::npos ? "[" + e.host + "]" : e.host) + ":" + std::to_string(e.port);
         case Endpoint::Kind::Serial: return "serial://" + e.path + "?baud=" + std::to_string(e.baud);
         case Endpoint::Kind::Pty: return "pty://" + e.path;
     }

@@ -58,6 +58,25 @@ private:
     ChannelHandler onChannel_;
 };
 
+class UdpListener final : public Listener {
+public:
+    UdpListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel) {
+        asio::ip::udp::socket socket(io);
+        const asio::ip::udp::endpoint at(asio::ip::make_address(e.host), e.port);
+        std::error_code ec;
+        socket.open(at.protocol(), ec);
+        if (!ec) socket.bind(at, ec);
+        if (ec) throw TransportError(toString(e) + ": " + ec.message());
+        const auto bound = socket.local_endpoint();
+        address_ = "udp://" + bound.address().to_string() + ":" + std::to_string(bound.port());
+        onChannel(std::make_unique<UdpChannel>(std::move(socket)));
+    }
+    std::string address() const override { return address_; }
+
+private:
+    std::string address_;
+};
+
 class SerialListener final : public Listener {
 public:
     SerialListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel) : address_(toString(e)) {
@@ -82,7 +101,8 @@ private:
 // client opens it as it would a serial port.
 class PtyListener final : public Listener {
 public:
-    PtyListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel) : link_(e.path) {
+    PtyListener(asio::io_context& io, const Endpoint& e, const ChannelHandler& onChannel, PtyHangups hangups)
+        : link_(e.path) {
         const int master = posix_openpt(O_RDWR | O_NOCTTY);
         if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0) {
             const std::string why = std::strerror(errno);
@@ -100,6 +120,10 @@ public:
         }
         cfmakeraw(&t);
         tcsetattr(slave_, TCSANOW, &t);
+        if (hangups == PtyHangups::Reported) {
+            ::close(slave_);
+            slave_ = -1;
+        }
         std::error_code ec;
         std::filesystem::remove(link_, ec);
         std::filesystem::create_symlink(slaveName_, link_, ec);
@@ -114,7 +138,7 @@ public:
     ~PtyListener() override {
         std::error_code ignored;
         std::filesystem::remove(link_, ignored);
-        ::close(slave_);
+        if (slave_ >= 0) ::close(slave_);
     }
     std::string address() const override { return "pty://" + link_ + " (" + slaveName_ + ")"; }
 
@@ -125,11 +149,13 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel) {
+std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel,
+                                 PtyHangups hangups) {
     switch (endpoint.kind) {
         case Endpoint::Kind::Tcp: return std::make_unique<TcpListener>(io, endpoint, std::move(onChannel));
+        case Endpoint::Kind::Udp: return std::make_unique<UdpListener>(io, endpoint, onChannel);
         case Endpoint::Kind::Serial: return std::make_unique<SerialListener>(io, endpoint, onChannel);
-        case Endpoint::Kind::Pty: return std::make_unique<PtyListener>(io, endpoint, onChannel);
+        case Endpoint::Kind::Pty: return std::make_unique<PtyListener>(io, endpoint, onChannel, hangups);
     }
     throw TransportError("unknown endpoint kind");
 }

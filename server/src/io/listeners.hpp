@@ -28,7 +28,13 @@ public:
     virtual std::string address() const = 0;
 };
 
+enum class PtyHangups {
+    Hidden,    // the daemon holds the terminal open: reads wait while no client has it
+    Reported,  // reads fail while no client has it open, so a reopen shows (a serial break)
+};
+
 // Throws TransportError naming the endpoint and the reason.
-std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel);
+std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel,
+                                 PtyHangups hangups = PtyHangups::Hidden);
 
 }  // namespace sonarsim::io
