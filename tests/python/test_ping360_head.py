@@ -273,3 +273,36 @@ def test_reopening_the_port_is_a_break_that_stops_auto_transmit(daemon, tmp_path
         port.reset_input_buffer()
         data = port.read(4096)
     assert b"BR" not in data
+
+
+def test_a_ping360_on_a_serial_device(daemon, tmp_path):
+    """serial:// opens a device as a bench would (termios, the configured baud, 8N1): here a pty's
+    slave, with this test as the far end of the cable on the master."""
+    import select
+    import tty
+
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    name = os.ttyname(slave)
+    cfg = tmp_path / "heads.yaml"
+    cfg.write_text(f"""
+scene: {ROOT}/scenes/demo_msis/world.sdf
+heads: [{{name: bench, listen: "serial://{name}?baud=921600", timing: fast}}]
+""")
+    daemon("--config", cfg)
+    deadline = time.monotonic() + 10
+    while f"on serial://{name}" not in daemon.output() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    try:
+        # general_request(protocol_version), the bytes brping sends (device-protocols.md §1.1).
+        os.write(master, b"UUUU" + bytes.fromhex("42 52 02 00 06 00 00 00 05 00 a1 00"))
+        reply = b""
+        while len(reply) < 14:
+            assert select.select([master], [], [], max(0.0, deadline + 10 - time.monotonic()))[0], reply
+            reply += os.read(master, 64)
+        # protocol_version 1.0.0 from device 1: 'B' 'R', 4 payload bytes, id 5, src 1, dst 0.
+        assert reply[:8] == bytes.fromhex("42 52 04 00 05 00 01 00") and reply[8] == 1
+        assert int.from_bytes(reply[12:14], "little") == sum(reply[:12]) & 0xFFFF
+    finally:
+        os.close(master)
+        os.close(slave)

@@ -6,13 +6,11 @@
 
 namespace sonarsim::sonar {
 
-namespace {
-[[noreturn]] void fail(const std::string& field, const std::string& what, double got) {
+void failField(const std::string& field, const std::string& what, double got) {
     std::ostringstream os;
     os << std::setprecision(10) << field << ": " << what << ", got " << got;
     throw ConfigError(os.str());
 }
-}  // namespace
 
 bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
     const auto size = [](const std::optional<RenderSize>& r) {
@@ -25,32 +23,32 @@ bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
 
 void validate(const FlsConfig& c) {
     if (!(c.fovHorizontal >= FlsLimits::kMinFov && c.fovHorizontal <= FlsLimits::kMaxFov))
-        fail("fov_deg", "must be within [0.1, 360] degrees", rad2deg(c.fovHorizontal));
+        failField("fov_deg", "must be within [0.1, 360] degrees", rad2deg(c.fovHorizontal));
     if (!(c.apertureVertical > 0.0 && c.apertureVertical <= FlsLimits::kMaxAperture))
-        fail("aperture_deg", "must be within (0, 120] degrees", rad2deg(c.apertureVertical));
+        failField("aperture_deg", "must be within (0, 120] degrees", rad2deg(c.apertureVertical));
     if (c.beams < 1 || c.beams > FlsLimits::kMaxBeams)
-        fail("beams", "must be within [1, " + std::to_string(FlsLimits::kMaxBeams) + "]", c.beams);
+        failField("beams", "must be within [1, " + std::to_string(FlsLimits::kMaxBeams) + "]", c.beams);
     if (c.bins < 1 || c.bins > FlsLimits::kMaxBins)
-        fail("bins", "must be within [1, " + std::to_string(FlsLimits::kMaxBins) + "]", c.bins);
+        failField("bins", "must be within [1, " + std::to_string(FlsLimits::kMaxBins) + "]", c.bins);
     if (!(c.minRange >= 0.0 && std::isfinite(c.minRange)))
-        fail("min_range", "must be a finite range >= 0 m", c.minRange);
+        failField("min_range", "must be a finite range >= 0 m", c.minRange);
     if (!(c.maxRange > c.minRange && c.maxRange <= FlsLimits::kMaxRange))
-        fail("max_range", "must be greater than min_range and at most 1000 m", c.maxRange);
+        failField("max_range", "must be greater than min_range and at most 1000 m", c.maxRange);
     if (!(c.soundSpeed >= acoustics::kMinSoundSpeed && c.soundSpeed <= acoustics::kMaxSoundSpeed))
-        fail("sound_speed", "must be within [1300, 1800] m/s", c.soundSpeed);
+        failField("sound_speed", "must be within [1300, 1800] m/s", c.soundSpeed);
     if (!(c.frequency >= FlsLimits::kMinFrequency && c.frequency <= FlsLimits::kMaxFrequency))
-        fail("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
-    if (!(std::abs(c.gainDb) <= FlsLimits::kMaxGainDb)) fail("gain_db", "must be within [-200, 200] dB", c.gainDb);
+        failField("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
+    if (!(std::abs(c.gainDb) <= FlsLimits::kMaxGainDb)) failField("gain_db", "must be within [-200, 200] dB", c.gainDb);
     if (!(c.maxPingRate >= FlsLimits::kMinPingRate && c.maxPingRate <= FlsLimits::kMaxPingRate))
-        fail("max_ping_rate", "must be within [0.001, 1000] Hz", c.maxPingRate);
-    if (!std::isfinite(c.dbMin)) fail("db_min", "must be finite", c.dbMin);
-    if (!(c.dbMax > c.dbMin && std::isfinite(c.dbMax))) fail("db_max", "must be finite and above db_min", c.dbMax);
+        failField("max_ping_rate", "must be within [0.001, 1000] Hz", c.maxPingRate);
+    if (!std::isfinite(c.dbMin)) failField("db_min", "must be finite", c.dbMin);
+    if (!(c.dbMax > c.dbMin && std::isfinite(c.dbMax))) failField("db_max", "must be finite and above db_min", c.dbMax);
     if (c.renderSize) {
         const auto& s = *c.renderSize;
         if (s.width < 1 || s.width > FlsLimits::kMaxRenderSize)
-            fail("render_size", "width must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.width);
+            failField("render_size", "width must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.width);
         if (s.height < 1 || s.height > FlsLimits::kMaxRenderSize)
-            fail("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.height);
+            failField("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.height);
     }
 }
 

@@ -17,6 +17,9 @@ public:
     using std::invalid_argument::invalid_argument;
 };
 
+// Throws ConfigError("<field>: <what>, got <got>"), the form every config check uses.
+[[noreturn]] void failField(const std::string& field, const std::string& what, double got);
+
 // Valid ranges of each field; validate() names the field that is out of them.
 struct FlsLimits {
     static constexpr int kMaxBeams = 2048;

@@ -1,18 +1,8 @@
 #include "sonar/msis_config.hpp"
 
 #include <cmath>
-#include <iomanip>
-#include <sstream>
 
 namespace sonarsim::sonar {
-
-namespace {
-[[noreturn]] void fail(const std::string& field, const std::string& what, double got) {
-    std::ostringstream os;
-    os << std::setprecision(10) << field << ": " << what << ", got " << got;
-    throw ConfigError(os.str());
-}
-}  // namespace
 
 MsisConfig ping360Config() {
     MsisConfig c;
@@ -32,30 +22,18 @@ MsisConfig ping360Config() {
 
 void validate(const MsisConfig& c) {
     if (!(c.beamWidth >= MsisLimits::kMinBeamWidth && c.beamWidth <= MsisLimits::kMaxBeamWidth))
-        fail("beam_width_deg", "must be within [0.1, 90] degrees", rad2deg(c.beamWidth));
-    if (!(c.apertureVertical > 0.0 && c.apertureVertical <= MsisLimits::kMaxAperture))
-        fail("aperture_deg", "must be within (0, 120] degrees", rad2deg(c.apertureVertical));
-    if (c.bins < 1 || c.bins > MsisLimits::kMaxBins)
-        fail("bins", "must be within [1, " + std::to_string(MsisLimits::kMaxBins) + "]", c.bins);
-    if (!(c.minRange >= 0.0 && std::isfinite(c.minRange)))
-        fail("min_range", "must be a finite range >= 0 m", c.minRange);
-    if (!(c.maxRange > c.minRange && c.maxRange <= FlsLimits::kMaxRange))
-        fail("max_range", "must be greater than min_range and at most 1000 m", c.maxRange);
-    if (!(c.soundSpeed >= acoustics::kMinSoundSpeed && c.soundSpeed <= acoustics::kMaxSoundSpeed))
-        fail("sound_speed", "must be within [1300, 1800] m/s", c.soundSpeed);
-    if (!(c.frequency >= FlsLimits::kMinFrequency && c.frequency <= FlsLimits::kMaxFrequency))
-        fail("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
+        failField("beam_width_deg", "must be within [0.1, 90] degrees", rad2deg(c.beamWidth));
+    // Aperture, bins, ranges, sound speed, frequency and ping rate: as an FLS's.
+    validate(beamConfig(c));
     if (!(c.step > 0.0 && c.step <= MsisLimits::kMaxStep))
-        fail("step_deg", "must be within (0, 90] degrees", rad2deg(c.step));
+        failField("step_deg", "must be within (0, 90] degrees", rad2deg(c.step));
     if (!(c.sectorStart >= -kPi && c.sectorStart <= kPi))
-        fail("sector_start_deg", "must be within [-180, 180] degrees", rad2deg(c.sectorStart));
+        failField("sector_start_deg", "must be within [-180, 180] degrees", rad2deg(c.sectorStart));
     if (!(c.sectorStop > c.sectorStart && c.sectorStop <= c.sectorStart + 2.0 * kPi))
-        fail("sector_stop_deg", "must be within (sector_start_deg, sector_start_deg + 360] degrees",
-             rad2deg(c.sectorStop));
+        failField("sector_stop_deg", "must be within (sector_start_deg, sector_start_deg + 360] degrees",
+                  rad2deg(c.sectorStop));
     if (!(c.motorStepTime >= 0.0 && c.motorStepTime <= MsisLimits::kMaxMotorStepTime))
-        fail("motor_step_time", "must be within [0, 10] s", c.motorStepTime);
-    if (!(c.maxPingRate >= FlsLimits::kMinPingRate && c.maxPingRate <= FlsLimits::kMaxPingRate))
-        fail("max_ping_rate", "must be within [0.001, 1000] Hz", c.maxPingRate);
+        failField("motor_step_time", "must be within [0, 10] s", c.motorStepTime);
 }
 
 FlsConfig beamConfig(const MsisConfig& c) {

@@ -19,8 +19,6 @@ namespace sonarsim::sonar {
 struct MsisLimits {
     static constexpr double kMinBeamWidth = deg2rad(0.1);
     static constexpr double kMaxBeamWidth = deg2rad(90.0);   // one pinhole view
-    static constexpr double kMaxAperture = FlsLimits::kMaxAperture;
-    static constexpr int kMaxBins = FlsLimits::kMaxBins;
     static constexpr double kMaxStep = deg2rad(90.0);
     static constexpr double kMaxMotorStepTime = 10.0;  // s
 };
