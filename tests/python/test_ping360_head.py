@@ -306,3 +306,23 @@ heads: [{{name: bench, listen: "serial://{name}?baud=921600", timing: fast}}]
     finally:
         os.close(master)
         os.close(slave)
+
+
+def test_each_ping_is_rendered_at_the_vehicle_pose_of_its_instant(daemon, tmp_path):
+    """The vehicle simulation moves the vehicle over the native protocol while the driver pings:
+    a post dead ahead comes nearer by just as much as the vehicle moved."""
+    import sonarsim
+
+    address, _ = start_head(daemon, tmp_path, "pty")
+    tcp = re.search(r"listening on (tcp://\S+)", daemon.output()).group(1)
+    p = connect("pty", address)
+    assert p.initialize()
+    p.set_number_of_samples(SAMPLES)
+    p.set_sample_period(SAMPLE_PERIOD)
+    with sonarsim.Client(tcp) as sim:
+        for x in (0.5, 1.5, 2.5):
+            sim.set_pose((x, 0.0, 2.7), stamp=x)
+            sim.stats()  # a reply: the pose has been taken
+            r = first_return(bytes(p.transmitAngle(0).data))  # ahead: the post at (4, 0)
+            assert r == pytest.approx(4 - x - POST_RADIUS, abs=1.5 * BIN), x
+    p.iodev.close()
