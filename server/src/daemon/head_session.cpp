@@ -71,7 +71,7 @@ void HeadSession::order(const ping360::PingOrder& order) {
     azimuth_ = order.azimuth;
     const double wait = order.delay + timing_.motorStepTime * std::round(turn / (2 * kPi / 400));
     replyAt_ = Clock::now() + seconds(wait + (timing_.echo ? 2.0 * order.range / beam.soundSpeed : 0.0));
-    const auto ask = [this, beam, azimuth = order.azimuth] { requestPing_(id_, beam, azimuth); };
+    const auto ask = [this, beam, azimuth = order.azimuth, n = ++orders_] { requestPing_(id_, n, beam, azimuth); };
     if (wait <= 0.0) return ask();
     auto self = shared_from_this();
     delay_.expires_after(seconds(wait));
@@ -80,7 +80,8 @@ void HeadSession::order(const ping360::PingOrder& order) {
     });
 }
 
-void HeadSession::onFrame(const sonar::SonarFrame& frame) {
+void HeadSession::onFrame(const sonar::SonarFrame& frame, std::uint64_t order) {
+    if (order != orders_) return;
     ping360::Reaction reaction = head_.onFrame(frame);
     if (Clock::now() >= replyAt_) return act(std::move(reaction));
     auto self = shared_from_this();

@@ -24,14 +24,15 @@ struct HeadTiming {
 
 class HeadSession : public std::enable_shared_from_this<HeadSession> {
 public:
-    // Asks the render thread for one ping of this head: (session, beam, azimuth).
-    using PingRequester = std::function<void(std::uint64_t, const sonar::FlsConfig&, double)>;
+    // Asks the render thread for one ping of this head: (session, order number, beam, azimuth).
+    using PingRequester = std::function<void(std::uint64_t, std::uint64_t, const sonar::FlsConfig&, double)>;
 
     HeadSession(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, heads::ping360::Ping360Head head,
                 sonar::FlsConfig beam, HeadTiming timing, PingRequester requestPing, asio::io_context& io);
     void start();
     std::uint64_t id() const { return id_; }
-    void onFrame(const sonar::SonarFrame& frame);
+    // The frame of order number `order`; older orders were replaced, so their frames are dropped.
+    void onFrame(const sonar::SonarFrame& frame, std::uint64_t order);
     void onRenderFailed(const std::string& why);
 
 private:
@@ -48,6 +49,7 @@ private:
     HeadTiming timing_;
     PingRequester requestPing_;
     double azimuth_ = 0.0;  // rad, where the head points now
+    std::uint64_t orders_ = 0;  // pings ordered; the last is the one the head waits for
     bool lineLost_ = false;  // the other end has closed the line
     std::chrono::steady_clock::time_point replyAt_{};  // the echo of the ping in flight is back
     std::chrono::steady_clock::time_point lineFree_{};  // the line has carried what was sent

@@ -67,11 +67,11 @@ void RenderThread::configure(std::uint64_t session, std::uint64_t requestId, std
     wake_.notify_all();
 }
 
-void RenderThread::requestHeadPing(std::uint64_t session, std::size_t head, const sonar::FlsConfig& beam,
-                                   double azimuth) {
+void RenderThread::requestHeadPing(std::uint64_t session, std::uint64_t order, std::size_t head,
+                                   const sonar::FlsConfig& beam, double azimuth) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        jobs_.push_back(Job{Job::Kind::HeadPing, session, 0, head, vehicle_, stamp_,
+        jobs_.push_back(Job{Job::Kind::HeadPing, session, order, head, vehicle_, stamp_,
                             SonarSpec{heads_.at(head).spec.name, {}, beam}, azimuth});
     }
     wake_.notify_all();
@@ -83,6 +83,7 @@ Delivery RenderThread::renderHead(const Job& job) {
     d.kind = Delivery::Kind::HeadFrame;
     d.sonar = job.sonar;
     d.session = job.session;
+    d.requestId = job.requestId;
     if (!h.pipeline || !sonar::sameGeometry(job.spec.fls, h.spec.fls))
         h.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
     else

@@ -64,8 +64,9 @@ public:
     void configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, const SonarSpec& spec);
     // A device head's ping (heads[head] of the config): one beam as `beam`
     // says, the head turned to `azimuth` (rad, + starboard) on its mount, at
-    // the vehicle's pose now. Delivered as a HeadFrame to `session`.
-    void requestHeadPing(std::uint64_t session, std::size_t head, const sonar::FlsConfig& beam, double azimuth);
+    // the vehicle's pose now. Delivered as a HeadFrame to `session`, with `order` as its requestId.
+    void requestHeadPing(std::uint64_t session, std::uint64_t order, std::size_t head, const sonar::FlsConfig& beam,
+                         double azimuth);
 
 private:
     struct Job {

@@ -64,8 +64,8 @@ void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t he
     auto session = std::make_shared<HeadSession>(
         nextSession_++, std::move(channel), heads::ping360::Ping360Head(beam.soundSpeed, spec.dbMin, spec.dbMax), beam,
         timing,
-        [this, head](std::uint64_t id, const sonar::FlsConfig& b, double azimuth) {
-            renderer_->requestHeadPing(id, head, b, azimuth);
+        [this, head](std::uint64_t id, std::uint64_t order, const sonar::FlsConfig& b, double azimuth) {
+            renderer_->requestHeadPing(id, order, head, b, azimuth);
         },
         io_);
     heads_[session->id()] = session;
@@ -254,7 +254,7 @@ void Server::deliver(Delivery d) {
     if (d.kind == Delivery::Kind::HeadFrame || d.kind == Delivery::Kind::HeadFailed) {
         const auto head = heads_.find(d.session);
         if (head == heads_.end()) return;
-        if (d.kind == Delivery::Kind::HeadFrame) head->second->onFrame(*d.raw);
+        if (d.kind == Delivery::Kind::HeadFrame) head->second->onFrame(*d.raw, d.requestId);
         else head->second->onRenderFailed(d.error);
         return;
     }
