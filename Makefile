@@ -61,6 +61,7 @@ test: build
 bench: build
 	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench
 	$(BUILD)/sonarsim-bench-tcp --pings 200 --out reports/bench
+	$(VENV)/bin/python server/bench/bench_ping360.py --daemon $(BUILD)/sonarsimd --out reports/bench
 
 clean:
 	rm -rf $(BUILD) $(OUT)
