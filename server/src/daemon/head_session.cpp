@@ -37,20 +37,19 @@ void HeadSession::read() {
             return;
         }
         lineLost_ = false;
-        parser_.feed(readBuffer_.data(), n);
-        while (auto message = parser_.next()) {
-            // A run of 'U' is what a client sends after a break, which a pty
-            // cannot carry: it stops auto-transmit, before what follows it.
-            if (parser_.counters().autobaudRuns != autobaudRuns_) {
-                autobaudRuns_ = parser_.counters().autobaudRuns;
-                head_.onBreak();
-            }
-            act(head_.handle(*message));
-        }
-        if (parser_.counters().autobaudRuns != autobaudRuns_) {
+        // A run of 'U' is what a client sends after a break, which a pty
+        // cannot carry: it stops auto-transmit, before what follows it.
+        const auto breakIfAutobaud = [this] {
+            if (parser_.counters().autobaudRuns == autobaudRuns_) return;
             autobaudRuns_ = parser_.counters().autobaudRuns;
             head_.onBreak();
+        };
+        parser_.feed(readBuffer_.data(), n);
+        while (auto message = parser_.next()) {
+            breakIfAutobaud();
+            act(head_.handle(*message));
         }
+        breakIfAutobaud();
         read();
     });
 }
