@@ -8,7 +8,6 @@ import socket
 import struct
 import time
 import tty
-import urllib.parse
 from pathlib import Path
 
 import cobs.cobs
@@ -25,8 +24,8 @@ DEMO_MOUNT = (0.8, 0.0, 0.2)  # scenes/demo_fls/sonar.yaml, tilted 20° down
 
 
 def address(url):
-    u = urllib.parse.urlsplit(url)
-    return u.hostname, u.port
+    a = sonarsim.client.parse_url(url)
+    return a.host, a.port
 
 
 class Raw:
