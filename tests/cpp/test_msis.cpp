@@ -21,22 +21,6 @@ using sonar::ScanSchedule;
 
 namespace {
 
-std::string validationError(const MsisConfig& c) {
-    try {
-        sonar::validate(c);
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-template <typename Change>
-std::string errorWith(Change change) {
-    MsisConfig c;
-    change(c);
-    return validationError(c);
-}
-
 std::vector<double> azimuthsDeg(ScanSchedule& s, int n) {
     std::vector<double> out;
     for (int i = 0; i < n; ++i) out.push_back(rad2deg(s.next().azimuth));

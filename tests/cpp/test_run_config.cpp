@@ -9,37 +9,10 @@
 
 using namespace sonarsim;
 using sonar::ConfigError;
+using test::validationError;
+using test::yamlError;
 
-namespace {
-
-std::string errorOf(const sonar::FlsConfig& c) {
-    try {
-        sonar::validate(c);
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-// The error for a config file holding `text`, with the file's path replaced by FILE.
-std::string yamlError(const std::string& text) {
-    test::TempDir dir;
-    const auto file = dir.write("c.yaml", text);
-    daemon::RunConfig c;
-    try {
-        daemon::loadConfigFile(file, c);
-        daemon::validate(c);
-    } catch (const ConfigError& e) {
-        std::string msg = e.what();
-        if (msg.rfind(file.string(), 0) == 0) msg = "FILE" + msg.substr(file.string().size());
-        return msg;
-    }
-    return "";
-}
-
-}  // namespace
-
-TEST(RunConfig, TheDefaultsAreValid) { EXPECT_EQ(errorOf(sonar::FlsConfig{}), ""); }
+TEST(RunConfig, TheDefaultsAreValid) { EXPECT_EQ(validationError(sonar::FlsConfig{}), ""); }
 
 TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
     const std::pair<std::function<void(sonar::FlsConfig&)>, std::string> cases[] = {
@@ -62,7 +35,7 @@ TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
     for (const auto& [breakIt, message] : cases) {
         sonar::FlsConfig c;
         breakIt(c);
-        EXPECT_EQ(errorOf(c).rfind(message, 0), 0u) << errorOf(c);
+        EXPECT_EQ(validationError(c).rfind(message, 0), 0u) << validationError(c);
     }
 }
 

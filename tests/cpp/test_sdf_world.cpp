@@ -93,7 +93,7 @@ TEST(SdfWorld, ResolvesRelativeFileAndModelUrisAndReadsEveryMeshFormat) {
     for (const char* ext : {"obj", "stl", "ply", "dae"})
         fs::copy_file(dataDir() / "meshes" / (std::string("cube.") + ext), meshes / (std::string("cube.") + ext));
     // osgt is OSG's own format: write one from the obj.
-    ASSERT_TRUE(osgDB::writeNodeFile(*scene::loadMesh(dataDir() / "meshes" / "cube.obj"), (meshes / "cube.osgt").string()));
+    ASSERT_TRUE(osgDB::writeNodeFile(*scene::loadMesh(dataDir() / "meshes" / "cube.obj", [](const fs::path&, const std::string&) { return std::nullopt; }), (meshes / "cube.osgt").string()));
     const auto file = dir.write("worlds/w.sdf", world(
         meshVisual("rel", "0 0 0 0 0 0", "../models/cubes/meshes/cube.obj") +
         meshVisual("abs", "2 0 0 0 0 0", "file://" + (meshes / "cube.stl").string()) +

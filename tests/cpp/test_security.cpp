@@ -1,6 +1,7 @@
-// What input may make the daemon read or allocate: mesh URIs confined to
-// the scene's folder and the resource paths, length fields refused before
-// their bytes are held, and the token file.
+// What input may make the daemon read or allocate: mesh and include URIs,
+// and the files meshes refer to, confined to the scene's folder and the
+// resource paths; length fields refused before their bytes are held; and the
+// token file.
 #include <gtest/gtest.h>
 
 #include <sonarsim/client.hpp>
@@ -12,6 +13,7 @@
 
 #include "daemon/run_config.hpp"
 #include "scene/resource_resolver.hpp"
+#include "scene/sdf_world.hpp"
 #include "scene/scene_error.hpp"
 #include "sonarsim_protocol/framing.hpp"
 #include "test_support.hpp"
@@ -44,7 +46,10 @@ struct Folders {
         dir.write("secret.obj", "v 0 0 0\n");
     }
     std::string outside(const std::string& uri, const fs::path& names) const {
-        return "mesh URI '" + uri + "' names " + fs::weakly_canonical(names).string() + ", outside the folders meshes may come from: " +
+        return refused("mesh URI '" + uri + "'", names);
+    }
+    std::string refused(const std::string& what, const fs::path& names) const {
+        return what + " names " + fs::weakly_canonical(names).string() + ", outside the folders a scene may read from: " +
                scene.string() + " (the SDF file's), " + models.string() + "; add its folder to resource_path to allow it";
     }
 };
@@ -66,10 +71,10 @@ TEST(Security, MeshUrisInsideTheAllowedFoldersResolve) {
     const Folders f;
     const ResourceResolver resolver({f.models});
     EXPECT_EQ(resolver.resolve("hull.obj", f.scene), f.scene / "hull.obj");
-    EXPECT_EQ(resolver.resolve("./hull.obj", f.scene), f.scene / "./hull.obj");
+    EXPECT_EQ(resolver.resolve("./hull.obj", f.scene), f.scene / "hull.obj");
     EXPECT_EQ(resolver.resolve("model://wreck/meshes/hull.obj", f.scene), f.models / "wreck/meshes/hull.obj");
     // A relative URI may step out of the scene's folder into a resource folder.
-    EXPECT_EQ(resolver.resolve("../models/wreck/meshes/hull.obj", f.scene), f.scene / "../models/wreck/meshes/hull.obj");
+    EXPECT_EQ(resolver.resolve("../models/wreck/meshes/hull.obj", f.scene), f.models / "wreck/meshes/hull.obj");
     // A model that names itself: model://wreck/... from models/wreck/.
     EXPECT_EQ(ResourceResolver().resolve("model://wreck/meshes/hull.obj", f.models / "wreck"),
               f.models / "wreck" / "meshes/hull.obj");
@@ -83,11 +88,94 @@ TEST(Security, SymlinksAreFollowedAndTheirTargetsConfined) {
     const ResourceResolver resolver({f.models});
     EXPECT_EQ(errorOf(resolver, "link.obj", f.scene), f.outside("link.obj", f.secret));
     EXPECT_EQ(errorOf(resolver, "up/secret.obj", f.scene), f.outside("up/secret.obj", f.secret));
-    // Into a resource folder: allowed.
-    EXPECT_EQ(resolver.resolve("shared.obj", f.scene), f.scene / "shared.obj");
+    // Into a resource folder: allowed, and what is opened is the target
+    // checked, not a link that may be pointed elsewhere since.
+    EXPECT_EQ(resolver.resolve("shared.obj", f.scene), f.models / "wreck/meshes/hull.obj");
     // Without that resource folder, the same link is refused.
-    EXPECT_NE(errorOf(ResourceResolver(), "shared.obj", f.scene).find("outside the folders meshes may come from"),
+    EXPECT_NE(errorOf(ResourceResolver(), "shared.obj", f.scene).find("outside the folders a scene may read from"),
               std::string::npos);
+}
+
+std::string sceneError(const fs::path& sdf, const ResourceResolver& resolver) {
+    try {
+        scene::loadSdfWorld(sdf, resolver);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string sdfWith(const std::string& body) {
+    return "<?xml version=\"1.0\"?><sdf version=\"1.9\"><world name=\"w\">" + body + "</world></sdf>";
+}
+
+// A model folder (model.config, model.sdf) with one box.
+void writeModel(const test::TempDir& dir, const std::string& folder) {
+    dir.write(folder + "/model.config",
+              "<?xml version=\"1.0\"?><model><name>boat</name><sdf version=\"1.9\">model.sdf</sdf></model>");
+    dir.write(folder + "/model.sdf",
+              "<?xml version=\"1.0\"?><sdf version=\"1.9\"><model name=\"boat\"><static>true</static><link name=\"l\">"
+              "<visual name=\"v\"><geometry><box><size>1 1 1</size></box></geometry></visual></link></model></sdf>");
+}
+
+TEST(Security, IncludesThatLeaveTheSceneAndResourceFoldersAreRefused) {
+    const Folders f;
+    writeModel(f.dir, "boat");
+    const ResourceResolver resolver({f.models});
+    const fs::path boat = f.dir.path() / "boat" / "model.sdf";
+    // libsdformat opens a path that exists itself: refused once parsed, before it is used.
+    for (const std::string& uri : {(f.dir.path() / "boat").string(), "file://" + (f.dir.path() / "boat").string()}) {
+        const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>" + uri + "</uri></include>"));
+        EXPECT_EQ(sceneError(world, resolver), f.refused("an <include> in " + world.string(), boat)) << uri;
+    }
+    // A relative one it does not find from the working folder comes to the resolver.
+    const fs::path relative = f.dir.write("scene/relative.sdf", sdfWith("<include><uri>../boat</uri></include>"));
+    EXPECT_EQ(sceneError(relative, resolver), relative.string() + ": " + f.refused("include URI '../boat'", f.dir.path() / "boat"));
+    // model:// is looked up in the allowed folders only: the scene's, then the resource folders.
+    const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"));
+    EXPECT_EQ(sceneError(world, resolver), world.string() + ": include not found: 'model://boat' (tried " +
+                                               (f.scene / "boat").string() + " " + (f.models / "boat").string() + ")");
+    const fs::path escape = f.dir.write("scene/escape.sdf", sdfWith("<include><uri>model://../boat</uri></include>"));
+    EXPECT_EQ(sceneError(escape, resolver), escape.string() + ": " + f.refused("include URI 'model://../boat'", f.dir.path() / "boat"));
+}
+
+TEST(Security, IncludesInsideTheAllowedFoldersLoad) {
+    const Folders f;
+    writeModel(f.dir, "models/boat");
+    writeModel(f.dir, "scene/local_boat");
+    const fs::path world = f.dir.write(
+        "scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"
+                                   "<include><uri>local_boat</uri><name>second</name></include>"));
+    EXPECT_EQ(scene::loadSdfWorld(world, ResourceResolver({f.models})).visuals, 2u);
+}
+
+// An OBJ's material library and its textures are read through osgDB, which
+// asks the same question of every file before opening it.
+TEST(Security, FilesAMeshRefersToAreConfinedToo) {
+    const Folders f;
+    const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n";
+    f.dir.write("secret.mtl", "newmtl m\nKd 1 0 0\n");
+    f.dir.write("scene/ok.mtl", "newmtl m\nKd 1 0 0\n");
+    f.dir.write("scene/remote.mtl", "newmtl m\nmap_Kd http://127.0.0.1:9/x.png\n");
+    f.dir.write("scene/outside_texture.mtl", "newmtl m\nmap_Kd ../secret.png\n");
+    f.dir.write("secret.png", "not a png");
+    const ResourceResolver resolver({f.models});
+    auto worldWith = [&](const std::string& mtllib) {
+        f.dir.write("scene/hull.obj", "mtllib " + mtllib + "\n" + triangle);
+        return f.dir.write("scene/world.sdf", sdfWith("<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\">"
+                                                      "<geometry><mesh><uri>hull.obj</uri></mesh></geometry></visual></link></model>"));
+    };
+    const std::string mesh = (f.scene / "hull.obj").string();
+    const std::string prefix = "m::l::v: mesh '" + mesh + "': ";
+    auto errorEnd = [](const std::string& e) { return e.substr(e.find(": m::l::v:") + 2); };
+    EXPECT_EQ(errorEnd(sceneError(worldWith("../secret.mtl"), resolver)),
+              prefix + f.refused("'../secret.mtl', which mesh " + mesh + " refers to,", f.dir.path() / "secret.mtl"));
+    const std::string texture = (f.scene / "../secret.png").string();  // the plugin asks for it from the OBJ's folder
+    EXPECT_EQ(errorEnd(sceneError(worldWith("outside_texture.mtl"), resolver)),
+              prefix + f.refused("'" + texture + "', which mesh " + mesh + " refers to,", f.dir.path() / "secret.png"));
+    EXPECT_EQ(errorEnd(sceneError(worldWith("remote.mtl"), resolver)),
+              prefix + "'http://127.0.0.1:9/x.png' is a remote URL; a scene reads local files only");
+    EXPECT_EQ(sceneError(worldWith("ok.mtl"), resolver), "");
 }
 
 TEST(Security, AStreamLengthOverTheLimitIsRefusedFromTheHeaderAlone) {

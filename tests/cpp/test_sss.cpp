@@ -15,50 +15,18 @@
 
 using namespace sonarsim;
 using namespace sonarsim::test;
-using sonar::ConfigError;
 using sonar::SssChannel;
 using sonar::SssConfig;
 namespace v1 = sonarsim::v1;
 
 namespace {
 
-std::string validationError(const SssConfig& c) {
-    try {
-        sonar::validate(c);
-    } catch (const ConfigError& e) {
-        return e.what();
-    }
-    return "";
-}
-
-template <typename Change>
-std::string errorWith(Change change) {
-    SssConfig c;
-    change(c);
-    return validationError(c);
-}
-
-// The config a YAML file holding `text` gives; the error it throws, with the file's path replaced by FILE.
+// The config a YAML file holding `text` gives.
 daemon::RunConfig loadYaml(const std::string& text) {
     TempDir dir;
     daemon::RunConfig c;
     daemon::loadConfigFile(dir.write("c.yaml", text), c);
     return c;
-}
-
-std::string yamlError(const std::string& text) {
-    TempDir dir;
-    const auto file = dir.write("c.yaml", text);
-    daemon::RunConfig c;
-    try {
-        daemon::loadConfigFile(file, c);
-        daemon::validate(c);
-    } catch (const ConfigError& e) {
-        std::string msg = e.what();
-        if (msg.rfind(file.string(), 0) == 0) msg = "FILE" + msg.substr(file.string().size());
-        return msg;
-    }
-    return "";
 }
 
 std::string invalidMessage(const std::function<void()>& f) {

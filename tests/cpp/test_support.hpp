@@ -1,5 +1,5 @@
-// Helpers shared by the C++ tests: temporary files, one GL context per
-// process, and rendering a frame from SDF text.
+// Helpers shared by the C++ tests: temporary files, the errors a config
+// gives, one GL context per process, and rendering a frame from SDF text.
 #pragma once
 
 #include <filesystem>
@@ -11,6 +11,7 @@
 
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
+#include "daemon/run_config.hpp"
 #include "gl/headless_context.hpp"
 #include "scene/sdf_world.hpp"
 
@@ -36,6 +37,51 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+// What validate(config) throws for a FlsConfig, MsisConfig or SssConfig
+// (found by argument lookup in sonar::), or "" if it is valid.
+template <typename Config>
+std::string validationError(const Config& c) {
+    try {
+        validate(c);
+    } catch (const sonar::ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The Config of a lambda whose call operator is `void (Config&) const`.
+template <typename Member>
+struct ParameterOf;
+template <typename Lambda, typename Config>
+struct ParameterOf<void (Lambda::*)(Config&) const> {
+    using type = Config;
+};
+
+// The validation error of a default config that `change`, a lambda
+// [](SomeConfig& c) { ... }, changes; the config's type is the lambda's parameter's.
+template <typename Change>
+std::string errorWith(Change change) {
+    typename ParameterOf<decltype(&Change::operator())>::type c;
+    change(c);
+    return validationError(c);
+}
+
+// The error for a config file holding `text`, with the file's path replaced by FILE.
+inline std::string yamlError(const std::string& text) {
+    TempDir dir;
+    const auto file = dir.write("c.yaml", text);
+    daemon::RunConfig c;
+    try {
+        daemon::loadConfigFile(file, c);
+        daemon::validate(c);
+    } catch (const sonar::ConfigError& e) {
+        std::string msg = e.what();
+        if (msg.rfind(file.string(), 0) == 0) msg = "FILE" + msg.substr(file.string().size());
+        return msg;
+    }
+    return "";
+}
 
 inline std::filesystem::path dataDir() {
     const char* env = std::getenv("SONARSIM_TEST_DATA");

@@ -292,9 +292,10 @@ class Installed:
     maps: list[str]  # the files the serving daemon has mapped
 
 
-def image_argv(installed_prefix: Path, config: Path) -> list[str]:
-    """The image's ENTRYPOINT and CMD, its paths made this machine's and its port any free one."""
-    argv = RUNTIME.last("ENTRYPOINT").words() + RUNTIME.last("CMD").words()
+def image_argv(installed_prefix: Path, config: Path, command: list[str] | None = None) -> list[str]:
+    """The image's ENTRYPOINT and CMD (or `command`, a service's), its paths made this machine's and its
+    port any free one."""
+    argv = RUNTIME.last("ENTRYPOINT").words() + (RUNTIME.last("CMD").words() if command is None else command)
     assert argv[0] == "sonarsimd"
     mapped = [str(installed_prefix / "bin" / "sonarsimd")]
     for a in argv[1:]:
@@ -410,6 +411,50 @@ def test_the_compose_client_command_records_from_the_image_command(installed, tm
     recording = next(tmp_path.glob("*.ssrec"))
     _, recorded = read_recording(recording)
     assert sum(1 for _ in recorded) == frames
+
+
+TOKEN_OVERLAY = ROOT / "docker" / "compose.token.yaml"
+OVERLAY = yaml.safe_load(TOKEN_OVERLAY.read_text())
+
+
+def test_the_token_overlay_gives_each_service_the_secret_its_command_reads():
+    for name, service in OVERLAY["services"].items():
+        assert name in SERVICES, f"{TOKEN_OVERLAY}: service {name} is not in {COMPOSE}"
+        assert service["secrets"], f"{TOKEN_OVERLAY}: service {name} has no secret"
+        for secret in service["secrets"]:
+            assert secret in OVERLAY["secrets"], f"{TOKEN_OVERLAY}: secret {secret} is not declared"
+            command = service["command"]
+            assert command[command.index("--token-file") + 1] == f"/run/secrets/{secret}"
+    # The daemon's command is the image's CMD with the token added.
+    assert OVERLAY["services"]["sonarsimd"]["command"][:2] == RUNTIME.last("CMD").words()
+
+
+def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed, tmp_path):
+    from sonarsim.recording import read_recording
+
+    token = tmp_path / "sonarsim-token"
+    token.write_text("s3cret\n")
+    (secret,) = OVERLAY["secrets"]
+
+    def local(a: str) -> str:
+        return a.replace(f"/run/secrets/{secret}", str(token)).replace("/recordings/", f"{tmp_path}/")
+
+    argv = image_argv(installed.prefix, installed.config, [local(a) for a in OVERLAY["services"]["sonarsimd"]["command"]])
+    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+    try:
+        url = "tcp://127.0.0.1:" + wait_for_line(proc, "listening on ", 120).rsplit(":", 1)[1].strip()
+        args = [local(a).replace(f"tcp://sonarsimd:{PORT}", url) for a in OVERLAY["services"]["client"]["command"]]
+        done = sonarsim_cli(*args, timeout=120)
+        assert done.returncode == 0, done.stderr
+        _, recorded = read_recording(next(tmp_path.glob("*.ssrec")))
+        assert sum(1 for _ in recorded) == int(args[args.index("--frames") + 1])
+        # The same command without the token is refused: the overlay's stream is control.
+        i = args.index("--token-file")
+        refused = sonarsim_cli(*args[:i], *args[i + 2:], timeout=120)
+        assert refused.returncode != 0 and "ERROR_CODE_UNAUTHORIZED" in refused.stderr, refused.stderr
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
 
 
 # --- the runtime libraries -------------------------------------------------------------------------------------

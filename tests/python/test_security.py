@@ -148,13 +148,13 @@ def test_a_mesh_outside_the_scene_and_resource_folders_is_refused(sonarsimd, run
                   f'<uri>{uri}</uri></mesh></geometry></visual></link></model>')
     p = run(sonarsimd, "--scene", scene, "--once", "--out", tmp_path / "x.npy")
     assert p.returncode == 3, p.stderr
-    assert (f"m::l::v: mesh URI '{uri}' names {names}, outside the folders meshes may come from: {tmp_path} "
+    assert (f"m::l::v: mesh URI '{uri}' names {names}, outside the folders a scene may read from: {tmp_path} "
             "(the SDF file's); add its folder to resource_path to allow it") in p.stderr
 
 
-def _open_pty(daemon, tmp_path):
+def _open_pty(daemon, tmp_path, *options):
     link = tmp_path / "sonar"
-    daemon("--listen", f"pty://{link}")
+    daemon("--listen", f"pty://{link}", *options)
     deadline = time.monotonic() + 10  # the pty opens just after the TCP listener the fixture waits for
     while not os.path.islink(link) and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -176,3 +176,34 @@ def test_a_line_frame_over_the_limit_is_dropped_and_the_line_goes_on(daemon, tmp
         assert reply.error.code == pb.ERROR_CODE_FRAME_TOO_LONG
         assert reply.error.text == "frame length 4294967295 exceeds the limit of 1048576 bytes"
         assert c.config().name == "fls"
+
+
+def test_wrong_tokens_on_a_line_make_it_wait_doubling_and_a_hello_starts_afresh(daemon, tmp_path, token_file):
+    # A line has no connection to close on a wrong guess: it takes no other
+    # token for 1 s, then 2 s after the next wrong one in a row.
+    def hello(request_id, token):
+        return envelope(request_id, hello=pb.Hello(protocol_major=sonarsim.wire.VERSION, token=token))
+
+    set_beams = envelope(90, set_config=pb.SetConfig(config=pb.SonarConfig(beams=16)))
+    with _open_pty(daemon, tmp_path, "--token-file", token_file) as c:
+        wrong_at = time.monotonic()
+        assert_unauthorized(reply_to(c, hello(1, "guess")),
+                            "Hello.token does not match this server's token; this line takes the next in 1000 ms")
+        early = reply_to(c, hello(2, TOKEN))  # the right one, too soon: refused unseen
+        assert early.error.code == pb.ERROR_CODE_UNAUTHORIZED
+        prefix = "a wrong token came on this line: it takes the next in "
+        assert early.error.text.startswith(prefix) and early.error.text.endswith(" ms")
+        assert 0 < int(early.error.text[len(prefix):-3]) <= 1000
+        assert_unauthorized(reply_to(c, set_beams), f"SetConfig {REFUSED}")
+        time.sleep(max(0.0, wrong_at + 1.05 - time.monotonic()))
+        assert reply_to(c, hello(3, TOKEN)).WhichOneof("body") == "server_info"
+        assert reply_to(c, set_beams).sonar_config.beams == 16
+        # A Hello without the token, as the next client on the line sends: control is gone.
+        assert reply_to(c, hello(4, "")).WhichOneof("body") == "server_info"
+        assert_unauthorized(reply_to(c, set_beams), f"SetConfig {REFUSED}")
+        # After a right token the count starts again; in a row, the wait doubles.
+        assert_unauthorized(reply_to(c, hello(5, "guess")),
+                            "Hello.token does not match this server's token; this line takes the next in 1000 ms")
+        time.sleep(1.05)
+        assert_unauthorized(reply_to(c, hello(6, "guess")),
+                            "Hello.token does not match this server's token; this line takes the next in 2000 ms")

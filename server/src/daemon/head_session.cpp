@@ -16,7 +16,7 @@ HeadSession::HeadSession(std::uint64_t id, std::unique_ptr<io::ByteChannel> chan
                          std::unique_ptr<heads::DeviceHead> head, HeadTiming timing, PingRequester requestPing,
                          asio::io_context& io)
     : id_(id), channel_(std::move(channel)), head_(std::move(head)), timing_(timing),
-      requestPing_(std::move(requestPing)), io_(io), retry_(io), delay_(io), pace_(io) {}
+      requestPing_(std::move(requestPing)), io_(io), retry_(io), delay_(io), pace_(io), deadline_(io) {}
 
 void HeadSession::start() {
     act(head_->start());
@@ -39,22 +39,48 @@ void HeadSession::read() {
             return;
         }
         lineLost_ = false;
-        act(head_->receive({readBuffer_.data(), n}));
+        if (state_ == State::Open) act(head_->receive({readBuffer_.data(), n}));  // later input is discarded
         read();
     });
 }
 
 void HeadSession::close() {
-    closed_ = true;
+    if (state_ == State::Closed) return;
+    state_ = State::Closed;
     delay_.cancel();
     pace_.cancel();
     retry_.cancel();
+    deadline_.cancel();
     channel_->close();
     if (onClosed) onClosed(id_);
 }
 
+void HeadSession::stop(std::chrono::seconds deadline) {
+    if (state_ != State::Open) return;
+    state_ = State::Stopping;
+    delay_.cancel();
+    deferred_.reset();
+    // A message still waiting for the line's pace has not reached the line: it goes with the rest.
+    if (pace_.cancel() > 0) writing_ = false;
+    queue_.erase(queue_.begin() + (writing_ ? 1 : 0), queue_.end());
+    if (!channel_->isLine()) {
+        deadline_.expires_after(deadline);
+        deadline_.async_wait([this, self = shared_from_this()](const std::error_code& e) {
+            if (!e) close();
+        });
+    }
+    finishIfFlushed();
+}
+
+void HeadSession::finishIfFlushed() {
+    if (state_ != State::Stopping || writing_ || channel_->isLine()) return;
+    // FIN, then read (and discard) until the peer closes too (read() closes
+    // then) or the deadline: a close with unread input would reset the connection.
+    channel_->shutdownSend();
+}
+
 void HeadSession::act(heads::Reaction reaction) {
-    if (closed_) return;
+    if (state_ != State::Open) return;
     for (auto& m : reaction.messages) {
         if (queue_.size() >= kMaxQueued) {
             // A host that sends but does not read: what it would not read is dropped, not kept.
@@ -88,13 +114,13 @@ void HeadSession::order(const heads::PingOrder& order) {
     if (at <= now) return ask();
     auto self = shared_from_this();
     delay_.expires_at(at);
-    delay_.async_wait([self, ask](const std::error_code& e) {
-        if (!e) ask();
+    delay_.async_wait([this, self, ask](const std::error_code& e) {
+        if (!e && state_ == State::Open) ask();  // the wait may have ended just before a stop
     });
 }
 
 void HeadSession::onFrame(const sonar::SonarFrame& frame, std::uint64_t order) {
-    if (order != orders_ || closed_) return;
+    if (order != orders_ || state_ != State::Open) return;
     heads::Reaction reaction;
     try {
         reaction = head_->onFrame(frame);
@@ -121,23 +147,23 @@ void HeadSession::onRenderFailed(const std::string& why, std::uint64_t order) {
     // hardware that did not answer. The ping is tried again a second later,
     // so that a streaming head does not fall silent for good.
     std::cerr << "sonarsimd: " << channel_->peer() << ": " << why << "\n";
-    if (order != orders_ || closed_ || !lastOrder_) return;
+    if (order != orders_ || state_ != State::Open || !lastOrder_) return;
     heads::PingOrder retry = *lastOrder_;
     retry.delay = kRetryDelay;
     this->order(retry);
 }
 
 void HeadSession::write() {
-    if (queue_.empty() || closed_) {
+    if (queue_.empty() || state_ == State::Closed) {
         writing_ = false;
-        return;
+        return finishIfFlushed();
     }
     writing_ = true;
     auto self = shared_from_this();
     const auto send = [this, self] {
         // An error means nobody is on the line: what was sent is lost, as on a real line.
         channel_->asyncWrite(asio::buffer(queue_.front()), [this, self](const std::error_code&, std::size_t) {
-            if (closed_) return;
+            if (state_ == State::Closed) return;
             queue_.pop_front();
             if (deferred_ && queue_.size() <= kPingBacklog) {
                 const heads::PingOrder next = *deferred_;

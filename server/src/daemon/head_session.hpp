@@ -34,6 +34,12 @@ public:
                 HeadTiming timing, PingRequester requestPing, asio::io_context& io);
     void start();
     std::uint64_t id() const { return id_; }
+    bool isLine() const { return channel_->isLine(); }
+    // The daemon is stopping, as a device switched off: no more pings, the
+    // message being written is finished and those queued behind it dropped.
+    // Then a TCP connection is shut down (FIN, then the peer's, at most
+    // `deadline` in all) and closed; a line is left as it is.
+    void stop(std::chrono::seconds deadline);
     // The frame of order number `order`; older orders were replaced, so their frames are dropped.
     void onFrame(const sonar::SonarFrame& frame, std::uint64_t order);
     void onRenderFailed(const std::string& why, std::uint64_t order);
@@ -42,12 +48,14 @@ public:
     // past which new ones are dropped (a host that does not read).
     static constexpr std::size_t kPingBacklog = 2;
     static constexpr std::size_t kMaxQueued = 256;
-    // Called once the line is gone for good (a TCP client left); the session is then inert.
+    // Called once the line is gone for good (a TCP client left, or stop() is
+    // done with it); the session is then inert.
     std::function<void(std::uint64_t)> onClosed;
 
 private:
     void read();
     void close();
+    void finishIfFlushed();
     void act(heads::Reaction reaction);
     void order(const heads::PingOrder& order);
     void write();
@@ -69,11 +77,12 @@ private:
     std::array<char, 4096> readBuffer_{};
     std::deque<std::string> queue_;  // whole messages; the front is being written while writing_
     bool writing_ = false;
-    bool closed_ = false;
+    enum class State { Open, Stopping, Closed } state_ = State::Open;
     std::uint64_t dropped_ = 0;  // messages dropped since the queue was last below kMaxQueued
     asio::steady_timer retry_;  // a line's pause after a read error
     asio::steady_timer delay_;  // the head's delay or ping interval, and the motor, before a ping
     asio::steady_timer pace_;   // the line's rate, between frames
+    asio::steady_timer deadline_;  // for stop()'s close
 };
 
 }  // namespace sonarsim::daemon

@@ -164,9 +164,9 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
                   << views[0].height << " px\n";
     }
     // SIGINT or SIGTERM: no new clients,
-    // each connection gets the frame being written and its replies, then the
-    // loop stops; after 3 s at most, so a client that does not read cannot
-    // hold the daemon.
+    // each connection gets the frame being written and its replies (a head's:
+    // the message being written), then the loop stops; after 3 s at most, so
+    // a client that does not read cannot hold the daemon.
     asio::signal_set signals(io, SIGINT, SIGTERM);
     asio::steady_timer poll(io);
     Clock::time_point giveUp;

@@ -45,6 +45,10 @@ bool tokenMatches(const std::string& expected, const std::string& given) {
     return diff == 0;
 }
 
+// How long a line waits after its n-th wrong token in a row before it takes
+// another: 1 s, doubling to 64 s, so guessing over a line is slow.
+std::chrono::milliseconds wrongTokenPause(int n) { return std::chrono::seconds(1 << std::min(n - 1, 6)); }
+
 // What changes the sonars, the pose or how fast a sonar pings: behind the
 // token, where there is one. The rest observes (protocol/README.md, Access).
 const char* controlName(const v1::Envelope& m) {
@@ -98,10 +102,14 @@ void Server::stop(std::chrono::seconds deadline) {
     stopping_ = true;
     const auto sessions = sessions_;  // a session that ends at once leaves sessions_
     for (const auto& [id, session] : sessions) session->stop(deadline);
+    const auto heads = heads_;  // as sessions_: a head that closes leaves heads_
+    for (const auto& [id, head] : heads) head->stop(deadline);
 }
 
 std::size_t Server::connections() const {
-    return std::size_t(std::count_if(sessions_.begin(), sessions_.end(), [](const auto& s) { return !s.second->isLine(); }));
+    const auto connected = [](const auto& s) { return !s.second->isLine(); };
+    return std::size_t(std::count_if(sessions_.begin(), sessions_.end(), connected) +
+                       std::count_if(heads_.begin(), heads_.end(), connected));
 }
 
 std::optional<std::size_t> Server::sonarNamed(Session& session, std::uint64_t requestId, const std::string& name) {
@@ -173,6 +181,33 @@ v1::Envelope Server::stats() const {
     return e;
 }
 
+bool Server::checkToken(Session& session, std::uint64_t rid, const std::string& token) {
+    const auto now = Clock::now();
+    if (session.isLine() && now < session.nextGuess) {
+        const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(session.nextGuess - now).count();
+        session.sendError(rid, v1::ERROR_CODE_UNAUTHORIZED,
+                          "a wrong token came on this line: it takes the next in " + std::to_string(ms) + " ms");
+        return false;
+    }
+    if (tokenMatches(config_.token, token)) {
+        session.wrongTokens = 0;
+        session.authorized = true;
+        return true;
+    }
+    if (!session.isLine()) {
+        // One guess a connection.
+        session.sendError(rid, v1::ERROR_CODE_UNAUTHORIZED, "Hello.token does not match this server's token");
+        session.closeAfterFlush();
+        return false;
+    }
+    const auto pause = wrongTokenPause(++session.wrongTokens);
+    session.nextGuess = now + pause;
+    session.sendError(rid, v1::ERROR_CODE_UNAUTHORIZED,
+                      "Hello.token does not match this server's token; this line takes the next in " +
+                          std::to_string(pause.count()) + " ms");
+    return false;
+}
+
 void Server::handle(Session& session, const v1::Envelope& m) {
     const std::uint64_t rid = m.request_id();
     auto reply = [&](v1::Envelope e) {
@@ -195,15 +230,10 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                     session.closeAfterFlush();
                     return;
                 }
-                if (!config_.token.empty() && !m.hello().token().empty()) {
-                    if (!tokenMatches(config_.token, m.hello().token())) {
-                        // One guess a connection.
-                        session.sendError(rid, v1::ERROR_CODE_UNAUTHORIZED, "Hello.token does not match this server's token");
-                        session.closeAfterFlush();
-                        return;
-                    }
-                    session.authorized = true;
-                }
+                // A Hello starts a session afresh: on a line it may be another client's.
+                session.authorized = false;
+                if (!config_.token.empty() && !m.hello().token().empty() && !checkToken(session, rid, m.hello().token()))
+                    return;
                 return reply(serverInfo());
             case v1::Envelope::kGetConfig: {
                 const auto i = sonarNamed(session, rid, m.get_config().sonar());

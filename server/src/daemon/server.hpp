@@ -36,9 +36,11 @@ public:
     void deliver(Delivery delivery);
     void remove(std::uint64_t session);
     void countDrop() { ++framesDropped_; }
-    // Shutdown: every session stops (Session::stop); connections() falls to
-    // 0 as each has its frame in flight and closes.
+    // Shutdown: every session and head stops (Session::stop,
+    // HeadSession::stop); connections() falls to 0 as each has its frame or
+    // message in flight and closes.
     void stop(std::chrono::seconds deadline);
+    // TCP connections open: clients' and heads'.
     std::size_t connections() const;
 
 private:
@@ -52,6 +54,9 @@ private:
     // The sonar a message names; "" is the first. Null after an Error.
     std::optional<std::size_t> sonarNamed(Session& session, std::uint64_t requestId, const std::string& name);
     void updateDemand(std::size_t sonar);
+    // Hello.token: a match lets the session control; a wrong one closes a
+    // connection, and makes a line wait (wrongTokenPause) before its next.
+    bool checkToken(Session& session, std::uint64_t requestId, const std::string& token);
     v1::Envelope serverInfo() const;
     v1::Envelope stats() const;
     void streamFrame(const Delivery& d);

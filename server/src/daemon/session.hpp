@@ -61,6 +61,9 @@ public:
     int configsInFlight = 0;
     // It has presented the server's token (Hello.token): it may send control messages.
     bool authorized = false;
+    // A line cannot be closed on a wrong token: it takes no other until then.
+    int wrongTokens = 0;  // in a row
+    std::chrono::steady_clock::time_point nextGuess{};
 
 private:
     enum class State { Open, Flushing, Draining, Ended };

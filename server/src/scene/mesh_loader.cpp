@@ -1,5 +1,7 @@
 #include "scene/mesh_loader.hpp"
 
+#include <osgDB/Callbacks>
+#include <osgDB/FileNameUtils>
 #include <osgDB/ReadFile>
 #include <osgDB/Registry>
 #include <osgUtil/SmoothingVisitor>
@@ -8,6 +10,7 @@
 #include <osg/NodeVisitor>
 
 #include <algorithm>
+#include <vector>
 
 #include "scene/mesh_tiling.hpp"
 #include "scene/scene_error.hpp"
@@ -42,10 +45,69 @@ void ensureNormals(osg::Node& node) {
     node.accept(fixer);
 }
 
+// osgDB plugins find what a file refers to through findDataFile, and read it
+// through the Options' ReadFileCallback, both of which this takes. A refusal
+// is noted, and the file reported as absent: an exception thrown through a
+// plugin could leave osgDB's state half-changed.
+class ConfinedFiles : public osgDB::FindFileCallback, public osgDB::ReadFileCallback {
+public:
+    explicit ConfinedFiles(const FileGuard& mayRead) : mayRead_(mayRead) {}
+    const std::vector<std::string>& refusals() const { return refusals_; }
+
+    std::string findDataFile(const std::string& name, const osgDB::Options* options,
+                             osgDB::CaseSensitivity sensitivity) override {
+        const std::string found = osgDB::Registry::instance()->findDataFileImplementation(name, options, sensitivity);
+        if (found.empty()) return found;
+        if (const auto why = mayRead_(found, name)) {
+            refusals_.push_back(*why);
+            return "";
+        }
+        return found;
+    }
+
+    // A server address (the curl plugin) is never looked up as a file.
+    using Result = osgDB::ReaderWriter::ReadResult;
+    Result readNode(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readNode(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result readImage(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readImage(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result readObject(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readObject(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result readHeightField(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readHeightField(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result readShader(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readShader(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result readScript(const std::string& f, const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::readScript(f, o) : Result::FILE_NOT_FOUND;
+    }
+    Result openArchive(const std::string& f, osgDB::ReaderWriter::ArchiveStatus s, unsigned int hint,
+                       const osgDB::Options* o) override {
+        return local(f) ? osgDB::ReadFileCallback::openArchive(f, s, hint, o) : Result::FILE_NOT_FOUND;
+    }
+
+private:
+    bool local(const std::string& name) {
+        if (!osgDB::containsServerAddress(name)) return true;
+        refusals_.push_back("'" + name + "' is a remote URL; a scene reads local files only");
+        return false;
+    }
+
+    const FileGuard& mayRead_;
+    std::vector<std::string> refusals_;
+};
+
 }  // namespace
 
-osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file) {
+osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, const FileGuard& mayRead) {
     osg::ref_ptr<osgDB::Options> options = new osgDB::Options;
+    osg::ref_ptr<ConfinedFiles> confined = new ConfinedFiles(mayRead);
+    options->setFindFileCallback(confined.get());
+    options->setReadFileCallback(confined.get());
     // noRotation: SDF meshes are z-up already; the obj plugin would otherwise
     // turn y-up into z-up. generateFacetNormals: an OBJ without normals gets
     // facet normals, not normals smoothed across a box's corners.
@@ -53,6 +115,8 @@ osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file) {
     // a GPU vertex cache, in time quadratic in their number (minutes for 500k).
     options->setOptionString("noRotation generateFacetNormals noTriStripPolygons");
     osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(file.string(), options.get());
+    if (!confined->refusals().empty())
+        throw SceneError("mesh '" + file.string() + "': " + confined->refusals().front());
     if (!node)
         throw SceneError("mesh '" + file.string() + "' could not be read by osgDB (unsupported or corrupt file)");
     ensureNormals(*node);

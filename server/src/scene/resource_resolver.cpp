@@ -50,19 +50,23 @@ std::vector<fs::path> ResourceResolver::environmentPaths() {
     return paths;
 }
 
-fs::path ResourceResolver::resolve(const std::string& uri, const fs::path& baseDir) const {
+std::optional<std::string> ResourceResolver::refusal(const fs::path& file, const fs::path& baseDir,
+                                                    const std::string& what) const {
+    const auto within = [&](const fs::path& root) { return isWithin(file, root); };
+    if (within(baseDir) || std::any_of(searchPaths_.begin(), searchPaths_.end(), within)) return std::nullopt;
+    std::string msg = what + " names " + realPath(file).string() + ", outside the folders a scene may read from: " +
+                      baseDir.string() + " (the SDF file's)";
+    for (const auto& root : searchPaths_) msg += ", " + root.string();
+    return msg + "; add its folder to resource_path to allow it";
+}
+
+fs::path ResourceResolver::resolve(const std::string& uri, const fs::path& baseDir, Kind kind) const {
+    const std::string what = (kind == Kind::Mesh ? "mesh URI '" : "include URI '") + uri + "'";
     std::vector<fs::path> tried;
-    std::vector<fs::path> allowed{baseDir};
-    allowed.insert(allowed.end(), searchPaths_.begin(), searchPaths_.end());
     auto found = [&](const fs::path& p) {
-        if (std::none_of(allowed.begin(), allowed.end(), [&](const fs::path& root) { return isWithin(p, root); })) {
-            std::string msg = "mesh URI '" + uri + "' names " + realPath(p).string() +
-                              ", outside the folders meshes may come from: " + baseDir.string() + " (the SDF file's)";
-            for (const auto& root : searchPaths_) msg += ", " + root.string();
-            throw SceneError(msg + "; add its folder to resource_path to allow it");
-        }
+        if (const auto why = refusal(p, baseDir, what)) throw SceneError(*why);
         tried.push_back(p);
-        return fs::is_regular_file(p);
+        return fs::is_regular_file(p) || (kind == Kind::Include && fs::is_directory(p));
     };
     if (startsWith(uri, "model://")) {
         const fs::path rest = uri.substr(8);
@@ -71,17 +75,17 @@ fs::path ResourceResolver::resolve(const std::string& uri, const fs::path& baseD
             places.push_back(baseDir / rest.lexically_relative(*rest.begin()));
         for (const auto& root : searchPaths_) places.push_back(root / rest);
         for (const auto& p : places)
-            if (found(p)) return p;
+            if (found(p)) return realPath(p);
     } else if (startsWith(uri, "file://")) {
         const fs::path p(uri.substr(7));
-        if (found(p.is_absolute() ? p : baseDir / p)) return tried.back();
+        if (found(p.is_absolute() ? p : baseDir / p)) return realPath(tried.back());
     } else if (uri.find("://") != std::string::npos) {
-        throw SceneError("mesh URI '" + uri + "': only file://, model:// and plain paths are supported");
+        throw SceneError(what + ": only file://, model:// and plain paths are supported");
     } else {
         const fs::path p(uri);
-        if (found(p.is_absolute() ? p : baseDir / p)) return tried.back();
+        if (found(p.is_absolute() ? p : baseDir / p)) return realPath(tried.back());
     }
-    std::string msg = "mesh not found: '" + uri + "' (tried";
+    std::string msg = (kind == Kind::Mesh ? "mesh" : "include") + std::string(" not found: '") + uri + "' (tried";
     for (const auto& p : tried) msg += " " + p.string();
     throw SceneError(msg + ")");
 }

@@ -10,6 +10,7 @@
 #include <sdf/Material.hh>
 #include <sdf/Mesh.hh>
 #include <sdf/Model.hh>
+#include <sdf/ParserConfig.hh>
 #include <sdf/Plane.hh>
 #include <sdf/Root.hh>
 #include <sdf/Sphere.hh>
@@ -183,8 +184,11 @@ private:
         }
         osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(
             osg::Matrixd::scale(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z()));
+        const FileGuard mayRead = [&](const fs::path& file, const std::string& asked) {
+            return resolver_.refusal(file, base, "'" + asked + "', which mesh " + path.string() + " refers to,");
+        };
         try {
-            scale->addChild(loadMesh(path));
+            scale->addChild(loadMesh(path, mayRead));
         } catch (const SceneError& e) {
             throw SceneError(where(name) + ": " + e.what());
         }
@@ -197,6 +201,19 @@ private:
     Scene scene_{new osg::Group, 0, 0, {}};
 };
 
+// Every file libsdformat read for <include>s, each of which must lie in the
+// folder of the file that includes it or on the search path. libsdformat
+// opens a plain or file:// path itself, so these are checked once parsed,
+// before anything of them is used; model:// URIs come to `resolver` first.
+void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, const ResourceResolver& resolver) {
+    fs::path file = element->FilePath().empty() ? includer : fs::path(element->FilePath());
+    if (file != includer)
+        if (const auto why = resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
+            throw SceneError(*why);
+    for (sdf::ElementPtr child = element->GetFirstElement(); child; child = child->GetNextElement())
+        confineIncludes(child, file, resolver);
+}
+
 }  // namespace
 
 Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
@@ -204,9 +221,20 @@ Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
     if (!fs::is_regular_file(file)) throw SceneError("scene file not found: " + file.string());
     // libsdformat cannot open relative paths.
     const fs::path absolute = fs::absolute(file).lexically_normal();
+    sdf::ParserConfig config;
+    std::string refused;  // why a model:// include was not looked up
+    config.SetFindCallback([&](const std::string& uri) -> std::string {
+        try {
+            return resolver.resolve(uri, absolute.parent_path(), ResourceResolver::Kind::Include).string();
+        } catch (const SceneError& e) {
+            if (refused.empty()) refused = e.what();
+            return "";
+        }
+    });
     sdf::Root root;
-    const sdf::Errors errors = root.Load(absolute.string());
-    if (!errors.empty()) throw SceneError(file.string() + ": invalid SDF:" + errorsText(errors));
+    const sdf::Errors errors = root.Load(absolute.string(), config);
+    if (!errors.empty()) throw SceneError(file.string() + ": " + (refused.empty() ? "invalid SDF:" + errorsText(errors) : refused));
+    confineIncludes(root.Element(), absolute, resolver);
 
     WorldBuilder builder(absolute, resolver, materials);
     if (root.WorldCount() > 0) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sonar/one_beam_fls.hpp"
+
 namespace sonarsim::sonar {
 
 void validate(const MsisConfig& c) {
@@ -21,28 +23,11 @@ void validate(const MsisConfig& c) {
 }
 
 FlsConfig beamConfig(const MsisConfig& c, FlsConfig f) {
-    f.fovHorizontal = c.beamWidth;
-    f.beams = 1;
-    f.apertureVertical = c.apertureVertical;
-    f.bins = c.bins;
-    f.minRange = c.minRange;
-    f.maxRange = c.maxRange;
-    f.soundSpeed = c.soundSpeed;
-    f.frequency = c.frequency;
-    f.maxPingRate = c.maxPingRate;
-    return f;
+    return oneBeamFls(c, &MsisConfig::beamWidth, &MsisConfig::apertureVertical, f);
 }
 
 MsisConfig withBeam(MsisConfig c, const FlsConfig& f) {
-    c.beamWidth = f.fovHorizontal;
-    c.apertureVertical = f.apertureVertical;
-    c.bins = f.bins;
-    c.minRange = f.minRange;
-    c.maxRange = f.maxRange;
-    c.soundSpeed = f.soundSpeed;
-    c.frequency = f.frequency;
-    c.maxPingRate = f.maxPingRate;
-    return c;
+    return withOneBeamFls(c, &MsisConfig::beamWidth, &MsisConfig::apertureVertical, f);
 }
 
 ScanMode parseScanMode(const std::string& text, const std::string& field) {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sonar/one_beam_fls.hpp"
 #include "sonar/scan_schedule.hpp"
 
 namespace sonarsim::sonar {
@@ -20,28 +21,11 @@ void validate(const SssConfig& c) {
 double channelAzimuth(SssChannel channel) { return channel == SssChannel::Port ? -kPi / 2.0 : kPi / 2.0; }
 
 FlsConfig channelConfig(const SssConfig& c, FlsConfig f) {
-    f.fovHorizontal = c.horizontalBeamwidth;
-    f.beams = 1;
-    f.apertureVertical = c.verticalBeamwidth;
-    f.bins = c.bins;
-    f.minRange = c.minRange;
-    f.maxRange = c.maxRange;
-    f.soundSpeed = c.soundSpeed;
-    f.frequency = c.frequency;
-    f.maxPingRate = c.maxPingRate;
-    return f;
+    return oneBeamFls(c, &SssConfig::horizontalBeamwidth, &SssConfig::verticalBeamwidth, f);
 }
 
 SssConfig withChannel(SssConfig c, const FlsConfig& f) {
-    c.horizontalBeamwidth = f.fovHorizontal;
-    c.verticalBeamwidth = f.apertureVertical;
-    c.bins = f.bins;
-    c.minRange = f.minRange;
-    c.maxRange = f.maxRange;
-    c.soundSpeed = f.soundSpeed;
-    c.frequency = f.frequency;
-    c.maxPingRate = f.maxPingRate;
-    return c;
+    return withOneBeamFls(c, &SssConfig::horizontalBeamwidth, &SssConfig::verticalBeamwidth, f);
 }
 
 Pose channelPose(const Pose& sonarPose, const SssConfig& c, SssChannel channel) {
