@@ -163,6 +163,14 @@ TEST(SdfWorld, MalformedSdfNamesTheFile) {
     EXPECT_NE(e.find("invalid SDF"), std::string::npos) << e;
 }
 
+// Found by the sdf_world fuzzer: libsdformat 12 lets std::stoi's exception out of Root::Load.
+TEST(SdfWorld, AVersionThatIsNotANumberIsASceneError) {
+    TempDir dir;
+    const auto file = dir.write("bad.sdf", "<sdf version=\"1.,9\"><world name=\"w\"/></sdf>");
+    EXPECT_EQ(errorOf(file), file.string() + ": invalid SDF: libsdformat threw stoi (as it does for an <sdf version> "
+                                             "that is not a number, such as \"1.,9\")");
+}
+
 TEST(SdfWorld, AMissingMeshNamesTheUriTheVisualAndWhereItLooked) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(meshVisual("wreck", "0 0 0 0 0 0", "model://wreck/hull.dae")));

@@ -1,4 +1,4 @@
-"""Shutdown, churn, many subscribers, a pose flood, line noise and interrupted recordings, against the
+"""Shutdown (of clients and device heads), churn, many subscribers, a pose flood, line noise and interrupted recordings, against the
 real daemon: small runs of tests/reliability/scenarios.py (make reliability runs them full size).
 
 Bounds are behavioural and generous, for a loaded 2-core machine: counters match exactly, the fd
@@ -26,6 +26,14 @@ def test_a_signal_stops_the_daemon_cleanly(sonarsimd, tmp_path, sig):
     assert r["pty_link_before"] and not r["pty_link_after"], r
     # The frame being written when the signal came is finished: the stream ends between frames.
     assert r["frames_received"] >= 1 and r["partial_frame_bytes"] == 0 and not r["connection_reset"], r
+
+
+def test_a_signal_lets_a_device_head_finish_its_message_then_ends_with_eof(sonarsimd, tmp_path):
+    r = scenarios.head_shutdown(sonarsimd, tmp_path)
+    assert r["exit_status"] == 0 and r["said_stopping"] and not r["gave_up"], r
+    # Held mid-message: the message is finished, those queued behind it dropped, then a FIN.
+    assert r["messages_received"] >= 1 and r["partial_message_bytes"] == 0 and not r["connection_reset"], r
+    assert r["shapes"] == [(512, 1000)], r
 
 
 def test_a_killed_recording_reads_up_to_its_last_whole_frame(sonarsimd, tmp_path):

@@ -48,6 +48,7 @@ def fuzzing(out: Path) -> list[dict]:
 
 def run_all(exe, work: Path) -> dict:
     results = {"shutdown": [scenarios.shutdown(exe, work, s) for s in (signal.SIGTERM, signal.SIGINT)]}
+    results["head_shutdown"] = [scenarios.head_shutdown(exe, work, s) for s in (signal.SIGTERM, signal.SIGINT)]
     print("shutdown done", flush=True)
     results["recordings"] = (
         [scenarios.recording_interrupted(exe, work, signal.SIGKILL, name=f"kill{i}") for i in range(KILL_TRIALS)]
@@ -90,6 +91,16 @@ def markdown(m: dict, r: dict, fuzz: list[dict], seconds: float) -> str:
         out.append(f"| {s['signal']} | {s['exit_status']} | {s['seconds_to_exit']} | {yes(s['said_stopping'])} | "
                    f"{yes(s['pty_link_before'] and not s['pty_link_after'])} | {s['frames_received']} | "
                    f"{s['partial_frame_bytes']} | {s['connection_reset']} |")
+
+    out += ["", "An Oculus M750d head's TCP client fires at 40 Hz for 512 beams × 1000 rows of 16 bits with "
+            "gains (messages of about 1 MB), reads nothing for 1 s through a 16 kB socket buffer (so the daemon "
+            "is held mid-message with more queued), then the signal; the client reads to the end.", "",
+            "| signal | exit status | s to exit | said `stopping` | closed before the 3 s give-up | whole messages "
+            "read | bytes of a partial message | reset |", "|---|---|---|---|---|---|---|---|"]
+    for s in r["head_shutdown"]:
+        out.append(f"| {s['signal']} | {s['exit_status']} | {s['seconds_to_exit']} | {yes(s['said_stopping'])} | "
+                   f"{yes(not s['gave_up'])} | {s['messages_received']} | {s['partial_message_bytes']} | "
+                   f"{s['connection_reset']} |")
 
     rec = r["recordings"]
     kills = [x for x in rec if x["signal"] == "SIGKILL"]

@@ -29,7 +29,11 @@ from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
 from sonarsim.recording import TruncatedRecordingWarning, iter_recording
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
+import oculus_wire  # noqa: E402  (tests/python: the Oculus wire, read independently of the daemon)
+
 CLI = Path(sys.executable).parent / "sonarsim"
+DEMO_WORLD = Path(__file__).resolve().parents[2] / "scenes" / "demo_fls" / "world.sdf"
 DEMO_MOUNT = (0.8, 0.0, 0.2)  # scenes/demo_fls/sonar.yaml: the sonar in the vehicle
 
 
@@ -213,6 +217,19 @@ def client_stats(stats: pb.Stats, peer: str) -> pb.ClientStats:
 
 # --- graceful shutdown ---------------------------------------------------------------------------
 
+def read_to_end(sock) -> tuple[bytes, bool]:
+    """What `sock` receives until the peer's FIN, then closes it; and whether it was reset instead."""
+    data = bytearray()
+    try:
+        while chunk := sock.recv(1 << 20):
+            data += chunk
+    except ConnectionResetError:
+        return bytes(data), True
+    finally:
+        sock.close()
+    return bytes(data), False
+
+
 def shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=1024, bins=4096):
     """A fast subscriber that reads slowly (frames of beams × bins f32 in flight) and a pty line, then `sig`.
 
@@ -228,19 +245,55 @@ def shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=1024, bins=4096):
         sock.settimeout(60)
         data = bytearray(sock.recv(1 << 16))  # a frame is being written to it now
         d.signal(sig)
-        reset = False
-        try:
-            while chunk := sock.recv(1 << 20):
-                data += chunk
-        except ConnectionResetError:
-            reset = True
-        sock.close()
+        rest, reset = read_to_end(sock)
+        data += rest
         rc, seconds = d.wait()
         frames, partial = split_frames(bytes(data))
         return {"signal": sig.name, "exit_status": rc, "seconds_to_exit": round(seconds, 2),
                 "said_stopping": "sonarsimd: stopping" in d.output(), "pty_link_before": linked,
                 "pty_link_after": os.path.lexists(link), "frames_received": frames,
                 "partial_frame_bytes": partial, "connection_reset": reset, "frame_bytes": beams * bins * 4}
+
+
+def oculus_messages(data: bytes) -> tuple[list[bytes], int]:
+    """Whole Oculus messages (16-byte header, payload size at offset 10) and the bytes after them."""
+    messages, at = [], 0
+    while at + 16 <= len(data):
+        size = 16 + struct.unpack_from("<I", data, at + 10)[0]
+        if at + size > len(data):
+            break
+        messages.append(data[at:at + size])
+        at += size
+    return messages, len(data) - at
+
+
+def head_shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=512, rows=1000, hold=1.0):
+    """An Oculus head's TCP client fires at 40 Hz (beams × rows of 16 bits and gains, about 1 MB a
+    message), reads nothing for `hold` s through a 16 kB buffer, so the daemon is held mid-message
+    with more queued, then `sig`; the client reads to the end."""
+    rng = rows * 0.005  # the head's 5 mm range resolution gives `rows` rows
+    config = Path(workdir) / f"oculus-{sig.name}.yaml"
+    config.write_text(f"scene: {DEMO_WORLD}\nheads:\n  - type: oculus\n    listen: tcp://127.0.0.1:0\n    timing: fast\n")
+    with Daemon(exe, "--config", config) as d:
+        port = int(d.wait_for("head 'oculus' (Oculus M750d) on tcp://").rsplit(":", 1)[1])
+        sock = socket.socket()
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 14)
+        sock.connect(("127.0.0.1", port))
+        sock.settimeout(30)
+        flags = oculus_wire.METRES | oculus_wire.SIMPLE | oculus_wire.BITS16 | oculus_wire.GAIN | oculus_wire.BEAMS512
+        sock.sendall(oculus_wire.fire(2, rate=2, flags=flags, rng=rng))
+        data = sock.recv(1 << 16)
+        time.sleep(hold)
+        d.signal(sig)
+        rest, reset = read_to_end(sock)
+        rc, seconds = d.wait()
+        messages, partial = oculus_messages(data + rest)
+        shapes = {(m["n_beams"], m["n_ranges"]) for m in map(oculus_wire.decode, messages)}
+        return {"signal": sig.name, "exit_status": rc, "seconds_to_exit": round(seconds, 2),
+                "said_stopping": "sonarsimd: stopping" in d.output(),
+                "gave_up": "still open after" in d.output(), "messages_received": len(messages),
+                "message_bytes": len(messages[0]) if messages else 0, "shapes": sorted(shapes),
+                "partial_message_bytes": partial, "connection_reset": reset}
 
 
 # --- recordings cut short ------------------------------------------------------------------------

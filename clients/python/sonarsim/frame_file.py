@@ -57,7 +57,8 @@ def _read_samples(path: Path, shape: tuple[int, int]) -> np.ndarray:
             read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
                            else np.lib.format.read_array_header_2_0)
             stored, fortran_order, dtype = read_header(f)
-        except (ValueError, EOFError, SyntaxError, tokenize.TokenError) as e:  # numpy's header parsing
+        # numpy's header parsing; TypeError: a header dict whose keys it cannot sort (b'' and '')
+        except (ValueError, EOFError, SyntaxError, TypeError, tokenize.TokenError) as e:
             raise ValueError(f"{path}: not a .npy file ({type(e).__name__}: {e})") from None
         if dtype != np.float32 or stored != shape or fortran_order:
             raise ValueError(f"{path}: expected float32 {shape}, got {dtype} {stored}"

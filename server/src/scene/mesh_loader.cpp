@@ -10,6 +10,7 @@
 #include <osg/NodeVisitor>
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "scene/mesh_tiling.hpp"
@@ -48,10 +49,11 @@ void ensureNormals(osg::Node& node) {
 // osgDB plugins find what a file refers to through findDataFile, and read it
 // through the Options' ReadFileCallback, both of which this takes. A refusal
 // is noted, and the file reported as absent: an exception thrown through a
-// plugin could leave osgDB's state half-changed.
+// plugin could leave osgDB's state half-changed. Nodes that load later (a
+// PagedLOD) keep the Options, so this owns its guard.
 class ConfinedFiles : public osgDB::FindFileCallback, public osgDB::ReadFileCallback {
 public:
-    explicit ConfinedFiles(const FileGuard& mayRead) : mayRead_(mayRead) {}
+    explicit ConfinedFiles(FileGuard mayRead) : mayRead_(std::move(mayRead)) {}
     const std::vector<std::string>& refusals() const { return refusals_; }
 
     std::string findDataFile(const std::string& name, const osgDB::Options* options,
@@ -97,15 +99,15 @@ private:
         return false;
     }
 
-    const FileGuard& mayRead_;
+    FileGuard mayRead_;
     std::vector<std::string> refusals_;
 };
 
 }  // namespace
 
-osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, const FileGuard& mayRead) {
+osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, FileGuard mayRead) {
     osg::ref_ptr<osgDB::Options> options = new osgDB::Options;
-    osg::ref_ptr<ConfinedFiles> confined = new ConfinedFiles(mayRead);
+    osg::ref_ptr<ConfinedFiles> confined = new ConfinedFiles(std::move(mayRead));
     options->setFindFileCallback(confined.get());
     options->setReadFileCallback(confined.get());
     // noRotation: SDF meshes are z-up already; the obj plugin would otherwise

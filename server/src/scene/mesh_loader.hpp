@@ -16,8 +16,9 @@ using FileGuard = std::function<std::optional<std::string>(const std::filesystem
 
 // Every geometry comes back with normals, and large meshes tiled
 // (mesh_tiling.hpp). Every file the mesh's plugin looks up through osgDB is
-// put to `mayRead` before it is opened, and a remote URL is refused. Throws
-// SceneError naming the file when osgDB cannot read it, or what was refused.
-osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, const FileGuard& mayRead);
+// put to `mayRead` before it is opened, and a remote URL is refused, also for
+// what its nodes load later (they keep `mayRead`). Throws SceneError naming
+// the file when osgDB cannot read it, or what was refused.
+osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, FileGuard mayRead);
 
 }  // namespace sonarsim::scene

@@ -184,11 +184,12 @@ private:
         }
         osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(
             osg::Matrixd::scale(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z()));
-        const FileGuard mayRead = [&](const fs::path& file, const std::string& asked) {
-            return resolver_.refusal(file, base, "'" + asked + "', which mesh " + path.string() + " refers to,");
+        // By value: the mesh's nodes may keep it past this scene's loading.
+        FileGuard mayRead = [resolver = resolver_, base, path](const fs::path& file, const std::string& asked) {
+            return resolver.refusal(file, base, "'" + asked + "', which mesh " + path.string() + " refers to,");
         };
         try {
-            scale->addChild(loadMesh(path, mayRead));
+            scale->addChild(loadMesh(path, std::move(mayRead)));
         } catch (const SceneError& e) {
             throw SceneError(where(name) + ": " + e.what());
         }
@@ -206,7 +207,9 @@ private:
 // opens a plain or file:// path itself, so these are checked once parsed,
 // before anything of them is used; model:// URIs come to `resolver` first.
 void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, const ResourceResolver& resolver) {
-    fs::path file = element->FilePath().empty() ? includer : fs::path(element->FilePath());
+    // An element libsdformat made itself names no file it read ("<data-string>", or nothing).
+    const fs::path named(element->FilePath());
+    const fs::path file = named.empty() || !fs::is_regular_file(named) ? includer : named;
     if (file != includer)
         if (const auto why = resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
             throw SceneError(*why);
@@ -222,7 +225,7 @@ Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
     // libsdformat cannot open relative paths.
     const fs::path absolute = fs::absolute(file).lexically_normal();
     sdf::ParserConfig config;
-    std::string refused;  // why a model:// include was not looked up
+    std::string refused;  // what the resolver said of the first include libsdformat could not find
     config.SetFindCallback([&](const std::string& uri) -> std::string {
         try {
             return resolver.resolve(uri, absolute.parent_path(), ResourceResolver::Kind::Include).string();
@@ -232,7 +235,13 @@ Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
         }
     });
     sdf::Root root;
-    const sdf::Errors errors = root.Load(absolute.string(), config);
+    sdf::Errors errors;
+    try {
+        errors = root.Load(absolute.string(), config);
+    } catch (const std::exception& e) {
+        throw SceneError(file.string() + ": invalid SDF: libsdformat threw " + e.what() +
+                         " (as it does for an <sdf version> that is not a number, such as \"1.,9\")");
+    }
     if (!errors.empty()) throw SceneError(file.string() + ": " + (refused.empty() ? "invalid SDF:" + errorsText(errors) : refused));
     confineIncludes(root.Element(), absolute, resolver);
 
