@@ -167,8 +167,8 @@ TEST(SdfWorld, MalformedSdfNamesTheFile) {
 TEST(SdfWorld, AVersionThatIsNotANumberIsASceneError) {
     TempDir dir;
     const auto file = dir.write("bad.sdf", "<sdf version=\"1.,9\"><world name=\"w\"/></sdf>");
-    EXPECT_EQ(errorOf(file), file.string() + ": invalid SDF: libsdformat threw stoi (as it does for an <sdf version> "
-                                             "that is not a number, such as \"1.,9\")");
+    EXPECT_EQ(errorOf(file), file.string() + ": invalid SDF: libsdformat threw stoi (libsdformat 12 does for an "
+                                             "<sdf version> that is not a number, such as \"1.,9\")");
 }
 
 TEST(SdfWorld, AMissingMeshNamesTheUriTheVisualAndWhereItLooked) {

@@ -128,6 +128,9 @@ TEST(Security, IncludesThatLeaveTheSceneAndResourceFoldersAreRefused) {
         const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>" + uri + "</uri></include>"));
         EXPECT_EQ(sceneError(world, resolver), f.refused("an <include> in " + world.string(), boat)) << uri;
     }
+    // Any other file is refused before libsdformat opens it.
+    const fs::path other = f.dir.write("scene/other.sdf", sdfWith("<include><uri>" + f.secret.string() + "</uri></include>"));
+    EXPECT_EQ(sceneError(other, resolver), other.string() + ": " + f.refused("include URI '" + f.secret.string() + "'", f.secret));
     // A relative one it does not find from the working folder comes to the resolver.
     const fs::path relative = f.dir.write("scene/relative.sdf", sdfWith("<include><uri>../boat</uri></include>"));
     EXPECT_EQ(sceneError(relative, resolver), relative.string() + ": " + f.refused("include URI '../boat'", f.dir.path() / "boat"));
@@ -135,8 +138,9 @@ TEST(Security, IncludesThatLeaveTheSceneAndResourceFoldersAreRefused) {
     const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"));
     EXPECT_EQ(sceneError(world, resolver), world.string() + ": include not found: 'model://boat' (tried " +
                                                (f.scene / "boat").string() + " " + (f.models / "boat").string() + ")");
+    // libsdformat joins model://../boat to an allowed folder itself: refused once parsed.
     const fs::path escape = f.dir.write("scene/escape.sdf", sdfWith("<include><uri>model://../boat</uri></include>"));
-    EXPECT_EQ(sceneError(escape, resolver), escape.string() + ": " + f.refused("include URI 'model://../boat'", f.dir.path() / "boat"));
+    EXPECT_EQ(sceneError(escape, resolver), f.refused("an <include> in " + escape.string(), boat));
 }
 
 TEST(Security, IncludesInsideTheAllowedFoldersLoad) {
@@ -147,6 +151,27 @@ TEST(Security, IncludesInsideTheAllowedFoldersLoad) {
         "scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"
                                    "<include><uri>local_boat</uri><name>second</name></include>"));
     EXPECT_EQ(scene::loadSdfWorld(world, ResourceResolver({f.models})).visuals, 2u);
+}
+
+// libsdformat looks a model:// URI up in its working folder, which must not
+// win over the scene's folder.
+TEST(Security, AModelUriIsLookedUpInTheAllowedFoldersBeforeTheWorkingFolder) {
+    const Folders f;
+    writeModel(f.dir, "scene/boat");
+    writeModel(f.dir, "cwd/boat");
+    const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"));
+    const fs::path before = fs::current_path();
+    fs::current_path(f.dir.path() / "cwd");
+    std::string error;
+    std::size_t visuals = 0;
+    try {
+        visuals = scene::loadSdfWorld(world, ResourceResolver({f.models})).visuals;
+    } catch (const SceneError& e) {
+        error = e.what();
+    }
+    fs::current_path(before);
+    EXPECT_EQ(error, "");
+    EXPECT_EQ(visuals, 1u);
 }
 
 // An OBJ's material library and its textures are read through osgDB, which

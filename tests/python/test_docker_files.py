@@ -427,6 +427,10 @@ def test_the_token_overlay_gives_each_service_the_secret_its_command_reads():
             assert command[command.index("--token-file") + 1] == f"/run/secrets/{secret}"
     # The daemon's command is the image's CMD with the token added.
     assert OVERLAY["services"]["sonarsimd"]["command"][:2] == RUNTIME.last("CMD").words()
+    # The build context is the repository: the token file must not go into a layer.
+    for name, secret in OVERLAY["secrets"].items():
+        file = (TOKEN_OVERLAY.parent / secret["file"]).resolve().relative_to(ROOT)
+        assert dockerignored(str(file)), f"{TOKEN_OVERLAY}: secret {name}'s {file} would be in the build context"
 
 
 def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed, tmp_path):

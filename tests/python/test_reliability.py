@@ -31,7 +31,7 @@ def test_a_signal_stops_the_daemon_cleanly(sonarsimd, tmp_path, sig):
 def test_a_signal_lets_a_device_head_finish_its_message_then_ends_with_eof(sonarsimd, tmp_path):
     r = scenarios.head_shutdown(sonarsimd, tmp_path)
     assert r["exit_status"] == 0 and r["said_stopping"] and not r["gave_up"], r
-    # Held mid-message: the message is finished, those queued behind it dropped, then a FIN.
+    # Whatever was being written is finished, what was queued behind it dropped, then a FIN.
     assert r["messages_received"] >= 1 and r["partial_message_bytes"] == 0 and not r["connection_reset"], r
     assert r["shapes"] == [(512, 1000)], r
 

@@ -186,16 +186,16 @@ def test_wrong_tokens_on_a_line_make_it_wait_doubling_and_a_hello_starts_afresh(
 
     set_beams = envelope(90, set_config=pb.SetConfig(config=pb.SonarConfig(beams=16)))
     with _open_pty(daemon, tmp_path, "--token-file", token_file) as c:
-        wrong_at = time.monotonic()
         assert_unauthorized(reply_to(c, hello(1, "guess")),
                             "Hello.token does not match this server's token; this line takes the next in 1000 ms")
         early = reply_to(c, hello(2, TOKEN))  # the right one, too soon: refused unseen
         assert early.error.code == pb.ERROR_CODE_UNAUTHORIZED
         prefix = "a wrong token came on this line: it takes the next in "
         assert early.error.text.startswith(prefix) and early.error.text.endswith(" ms")
-        assert 0 < int(early.error.text[len(prefix):-3]) <= 1000
+        wait_ms = int(early.error.text[len(prefix):-3])
+        assert 0 < wait_ms <= 1000
         assert_unauthorized(reply_to(c, set_beams), f"SetConfig {REFUSED}")
-        time.sleep(max(0.0, wrong_at + 1.05 - time.monotonic()))
+        time.sleep(wait_ms / 1000 + 0.1)
         assert reply_to(c, hello(3, TOKEN)).WhichOneof("body") == "server_info"
         assert reply_to(c, set_beams).sonar_config.beams == 16
         # A Hello without the token, as the next client on the line sends: control is gone.

@@ -93,8 +93,9 @@ def markdown(m: dict, r: dict, fuzz: list[dict], seconds: float) -> str:
                    f"{s['partial_frame_bytes']} | {s['connection_reset']} |")
 
     out += ["", "An Oculus M750d head's TCP client fires at 40 Hz for 512 beams × 1000 rows of 16 bits with "
-            "gains (messages of about 1 MB), reads nothing for 1 s through a 16 kB socket buffer (so the daemon "
-            "is held mid-message with more queued), then the signal; the client reads to the end.", "",
+            "gains (messages of about 1 MB), reads nothing for 1 s through a 16 kB socket buffer (the socket's buffers fill "
+            "and the daemon's write blocks, most likely inside a message), then the signal; the client reads to "
+            "the end.", "",
             "| signal | exit status | s to exit | said `stopping` | closed before the 3 s give-up | whole messages "
             "read | bytes of a partial message | reset |", "|---|---|---|---|---|---|---|---|"]
     for s in r["head_shutdown"]:

@@ -269,8 +269,8 @@ def oculus_messages(data: bytes) -> tuple[list[bytes], int]:
 
 def head_shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=512, rows=1000, hold=1.0):
     """An Oculus head's TCP client fires at 40 Hz (beams × rows of 16 bits and gains, about 1 MB a
-    message), reads nothing for `hold` s through a 16 kB buffer, so the daemon is held mid-message
-    with more queued, then `sig`; the client reads to the end."""
+    message), reads nothing for `hold` s through a 16 kB buffer, so the socket's buffers fill and the
+    daemon's write blocks (most likely inside a message), then `sig`; the client reads to the end."""
     rng = rows * 0.005  # the head's 5 mm range resolution gives `rows` rows
     config = Path(workdir) / f"oculus-{sig.name}.yaml"
     config.write_text(f"scene: {DEMO_WORLD}\nheads:\n  - type: oculus\n    listen: tcp://127.0.0.1:0\n    timing: fast\n")

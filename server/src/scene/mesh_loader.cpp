@@ -10,6 +10,8 @@
 #include <osg/NodeVisitor>
 
 #include <algorithm>
+#include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -47,24 +49,32 @@ void ensureNormals(osg::Node& node) {
 }
 
 // osgDB plugins find what a file refers to through findDataFile, and read it
-// through the Options' ReadFileCallback, both of which this takes. A refusal
-// is noted, and the file reported as absent: an exception thrown through a
-// plugin could leave osgDB's state half-changed. Nodes that load later (a
-// PagedLOD) keep the Options, so this owns its guard.
+// through a ReadFileCallback (the Options', else the Registry's), both of
+// which this takes. A refusal is noted, and the file reported as absent: an
+// exception thrown through a plugin could leave osgDB's state half-changed.
+// Nodes that load later (a PagedLOD, on a pager's thread) keep the Options,
+// so this owns its guard and locks what it notes.
 class ConfinedFiles : public osgDB::FindFileCallback, public osgDB::ReadFileCallback {
 public:
     explicit ConfinedFiles(FileGuard mayRead) : mayRead_(std::move(mayRead)) {}
-    const std::vector<std::string>& refusals() const { return refusals_; }
 
+    std::optional<std::string> firstRefusal() const {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return refusals_.empty() ? std::nullopt : std::optional<std::string>(refusals_.front());
+    }
+
+    // The file comes back with its symlinks resolved: what is opened is what was checked.
     std::string findDataFile(const std::string& name, const osgDB::Options* options,
                              osgDB::CaseSensitivity sensitivity) override {
         const std::string found = osgDB::Registry::instance()->findDataFileImplementation(name, options, sensitivity);
         if (found.empty()) return found;
         if (const auto why = mayRead_(found, name)) {
-            refusals_.push_back(*why);
+            refuse(*why);
             return "";
         }
-        return found;
+        std::error_code ec;
+        const std::filesystem::path real = std::filesystem::weakly_canonical(found, ec);
+        return ec ? found : real.string();
     }
 
     // A server address (the curl plugin) is never looked up as a file.
@@ -95,12 +105,40 @@ public:
 private:
     bool local(const std::string& name) {
         if (!osgDB::containsServerAddress(name)) return true;
-        refusals_.push_back("'" + name + "' is a remote URL; a scene reads local files only");
+        refuse("'" + name + "' is a remote URL; a scene reads local files only");
         return false;
+    }
+    void refuse(std::string why) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (refusals_.size() < 16) refusals_.push_back(std::move(why));  // only the first is reported
     }
 
     FileGuard mayRead_;
+    mutable std::mutex mutex_;
     std::vector<std::string> refusals_;
+};
+
+// A plugin that reads without passing its Options on reaches the Registry's
+// callbacks: `confined` stands there while a mesh loads (scenes load on one thread).
+class RegistryConfined {
+public:
+    explicit RegistryConfined(ConfinedFiles* confined)
+        : registry_(*osgDB::Registry::instance()), find_(registry_.getFindFileCallback()),
+          read_(registry_.getReadFileCallback()) {
+        registry_.setFindFileCallback(confined);
+        registry_.setReadFileCallback(confined);
+    }
+    ~RegistryConfined() {
+        registry_.setFindFileCallback(find_.get());
+        registry_.setReadFileCallback(read_.get());
+    }
+    RegistryConfined(const RegistryConfined&) = delete;
+    RegistryConfined& operator=(const RegistryConfined&) = delete;
+
+private:
+    osgDB::Registry& registry_;
+    osg::ref_ptr<osgDB::FindFileCallback> find_;
+    osg::ref_ptr<osgDB::ReadFileCallback> read_;
 };
 
 }  // namespace
@@ -116,9 +154,12 @@ osg::ref_ptr<osg::Node> loadMesh(const std::filesystem::path& file, FileGuard ma
     // noTriStripPolygons: the plugin would otherwise reorder the triangles for
     // a GPU vertex cache, in time quadratic in their number (minutes for 500k).
     options->setOptionString("noRotation generateFacetNormals noTriStripPolygons");
-    osg::ref_ptr<osg::Node> node = osgDB::readRefNodeFile(file.string(), options.get());
-    if (!confined->refusals().empty())
-        throw SceneError("mesh '" + file.string() + "': " + confined->refusals().front());
+    osg::ref_ptr<osg::Node> node;
+    {
+        const RegistryConfined whileLoading(confined.get());
+        node = osgDB::readRefNodeFile(file.string(), options.get());
+    }
+    if (const auto why = confined->firstRefusal()) throw SceneError("mesh '" + file.string() + "': " + *why);
     if (!node)
         throw SceneError("mesh '" + file.string() + "' could not be read by osgDB (unsupported or corrupt file)");
     ensureNormals(*node);

@@ -50,6 +50,12 @@ std::vector<fs::path> ResourceResolver::environmentPaths() {
     return paths;
 }
 
+std::vector<fs::path> ResourceResolver::folders(const fs::path& baseDir) const {
+    std::vector<fs::path> all{baseDir};
+    all.insert(all.end(), searchPaths_.begin(), searchPaths_.end());
+    return all;
+}
+
 std::optional<std::string> ResourceResolver::refusal(const fs::path& file, const fs::path& baseDir,
                                                     const std::string& what) const {
     const auto within = [&](const fs::path& root) { return isWithin(file, root); };
@@ -66,7 +72,8 @@ fs::path ResourceResolver::resolve(const std::string& uri, const fs::path& baseD
     auto found = [&](const fs::path& p) {
         if (const auto why = refusal(p, baseDir, what)) throw SceneError(*why);
         tried.push_back(p);
-        return fs::is_regular_file(p) || (kind == Kind::Include && fs::is_directory(p));
+        std::error_code ec;  // one it may not stat is not there, for this purpose
+        return fs::is_regular_file(p, ec) || (kind == Kind::Include && fs::is_directory(p, ec));
     };
     if (startsWith(uri, "model://")) {
         const fs::path rest = uri.substr(8);

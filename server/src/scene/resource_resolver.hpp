@@ -34,6 +34,9 @@ public:
     std::filesystem::path resolve(const std::string& uri, const std::filesystem::path& baseDir,
                                   Kind kind = Kind::Mesh) const;
 
+    // Where a scene file in `baseDir` may read from: `baseDir`, then the search path.
+    std::vector<std::filesystem::path> folders(const std::filesystem::path& baseDir) const;
+
     // Why `file` may not be read by a scene file in `baseDir` ("WHAT names
     // FILE, outside the folders a scene may read from: ..."), or nothing if
     // it may. `what` says who asks for it.

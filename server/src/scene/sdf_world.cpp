@@ -6,6 +6,7 @@
 #include <sdf/Box.hh>
 #include <sdf/Cylinder.hh>
 #include <sdf/Geometry.hh>
+#include <sdf/InterfaceElements.hh>
 #include <sdf/Link.hh>
 #include <sdf/Material.hh>
 #include <sdf/Mesh.hh>
@@ -204,12 +205,13 @@ private:
 
 // Every file libsdformat read for <include>s, each of which must lie in the
 // folder of the file that includes it or on the search path. libsdformat
-// opens a plain or file:// path itself, so these are checked once parsed,
-// before anything of them is used; model:// URIs come to `resolver` first.
+// opens an .sdf or .world file itself (no callback sees it first), so
+// these are checked once parsed, before anything of them is used.
 void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, const ResourceResolver& resolver) {
     // An element libsdformat made itself names no file it read ("<data-string>", or nothing).
     const fs::path named(element->FilePath());
-    const fs::path file = named.empty() || !fs::is_regular_file(named) ? includer : named;
+    std::error_code ec;
+    const fs::path file = named.empty() || !fs::is_regular_file(named, ec) ? includer : named;
     if (file != includer)
         if (const auto why = resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
             throw SceneError(*why);
@@ -217,30 +219,52 @@ void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, c
         confineIncludes(child, file, resolver);
 }
 
-}  // namespace
-
-Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
-                   const std::vector<acoustics::Material>& materials) {
-    if (!fs::is_regular_file(file)) throw SceneError("scene file not found: " + file.string());
-    // libsdformat cannot open relative paths.
-    const fs::path absolute = fs::absolute(file).lexically_normal();
+// How libsdformat finds <include>s: model:// in the allowed folders before
+// its own places (the working folder); what it cannot find, through
+// `resolver`; any other file checked before it is opened (a custom model
+// parser sees every include that is not .sdf or .world, resolved but not yet
+// read). The first refusal is kept in `refused`.
+sdf::ParserConfig confinedParser(const fs::path& sceneDir, const ResourceResolver& resolver, std::string& refused) {
     sdf::ParserConfig config;
-    std::string refused;  // what the resolver said of the first include libsdformat could not find
-    config.SetFindCallback([&](const std::string& uri) -> std::string {
+    for (const auto& folder : resolver.folders(sceneDir)) config.AddURIPath("model://", folder.string());
+    config.SetFindCallback([&resolver, &refused, sceneDir](const std::string& uri) -> std::string {
         try {
-            return resolver.resolve(uri, absolute.parent_path(), ResourceResolver::Kind::Include).string();
+            return resolver.resolve(uri, sceneDir, ResourceResolver::Kind::Include).string();
         } catch (const SceneError& e) {
             if (refused.empty()) refused = e.what();
             return "";
         }
     });
+    config.RegisterCustomModelParser([&resolver, &refused, sceneDir](const sdf::NestedInclude& include,
+                                                                      sdf::Errors& errors) -> sdf::InterfaceModelPtr {
+        const sdf::ElementPtr at = include.IncludeElement();
+        const fs::path base = at && !at->FilePath().empty() ? fs::absolute(at->FilePath()).parent_path() : sceneDir;
+        if (const auto why = resolver.refusal(include.ResolvedFileName(), base, "include URI '" + include.Uri() + "'")) {
+            if (refused.empty()) refused = *why;
+            errors.emplace_back(sdf::ErrorCode::URI_LOOKUP, *why);
+        }
+        return nullptr;  // allowed: libsdformat reads it as it would
+    });
+    return config;
+}
+
+}  // namespace
+
+Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
+                   const std::vector<acoustics::Material>& materials) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) throw SceneError("scene file not found: " + file.string());
+    // libsdformat cannot open relative paths.
+    const fs::path absolute = fs::absolute(file).lexically_normal();
+    std::string refused;  // what was refused, or not found, of an include
+    const sdf::ParserConfig config = confinedParser(absolute.parent_path(), resolver, refused);
     sdf::Root root;
     sdf::Errors errors;
     try {
         errors = root.Load(absolute.string(), config);
     } catch (const std::exception& e) {
         throw SceneError(file.string() + ": invalid SDF: libsdformat threw " + e.what() +
-                         " (as it does for an <sdf version> that is not a number, such as \"1.,9\")");
+                         " (libsdformat 12 does for an <sdf version> that is not a number, such as \"1.,9\")");
     }
     if (!errors.empty()) throw SceneError(file.string() + ": " + (refused.empty() ? "invalid SDF:" + errorsText(errors) : refused));
     confineIncludes(root.Element(), absolute, resolver);
