@@ -70,6 +70,11 @@ struct Rig {
         io.restart();
         io.run_for(t);
     }
+    // Runs until the session has asked for `n` pings: a wait for an event, not a bound on its time.
+    void runUntilAsked(std::size_t n) {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (asked.size() < n && std::chrono::steady_clock::now() < deadline) runFor(std::chrono::milliseconds(1));
+    }
     std::string hostReads() {
         std::string got;
         while (host.available()) {
@@ -91,7 +96,7 @@ daemon::HeadTiming echoTiming() {
 TEST(HeadSession, AReplyWaitsForItsEcho) {
     Rig rig(echoTiming());
     rig.hostSends(std::string(1, char(30)));  // a ping of 300 m: its echo is back after 400 ms
-    rig.runFor(std::chrono::milliseconds(5));
+    rig.runUntilAsked(1);
     ASSERT_EQ(rig.asked.size(), 1u);
     EXPECT_EQ(rig.hostReads(), std::string("r") + char(30));
     rig.render(1, 300);
@@ -106,7 +111,7 @@ TEST(HeadSession, AReplyWaitsForItsEcho) {
 TEST(HeadSession, APingSupersededWhileItsReplyWaitsIsNotOrderedAgain) {
     Rig rig(echoTiming());
     rig.hostSends(std::string(1, char(30)));
-    rig.runFor(std::chrono::milliseconds(5));
+    rig.runUntilAsked(1);
     rig.render(1, 300);  // its reply, and the 1 m ping that comes with it, wait for the echo
     rig.hostSends(std::string(1, char(45)));  // meanwhile the host asks for a ping of 450 m
     rig.runFor(std::chrono::milliseconds(600));
@@ -119,10 +124,10 @@ TEST(HeadSession, APingSupersededWhileItsReplyWaitsIsNotOrderedAgain) {
 TEST(HeadSession, RepliesWaitingTogetherAreAllSentInOrder) {
     Rig rig(echoTiming());
     rig.hostSends(std::string(1, char(30)));
-    rig.runFor(std::chrono::milliseconds(5));
+    rig.runUntilAsked(1);
     rig.render(1, 300);  // due when its echo is back, 400 ms after its ping
     rig.hostSends(std::string(1, char(3)));  // a 30 m ping: its echo is back 40 ms after it starts
-    rig.runFor(std::chrono::milliseconds(5));
+    rig.runUntilAsked(2);
     rig.render(2, 30);  // due before the first; neither is lost to the other
     rig.runFor(std::chrono::milliseconds(600));
     EXPECT_EQ(rig.hostReads(), std::string("r") + char(30) + "r" + char(3) + "f30" + "f300");

@@ -818,7 +818,6 @@ TEST(OculusHead, OtherMessagesAreIgnored) {
 }
 
 TEST(OculusHead, ResyncsPastJunkTruncationAndOversizedHeaders) {
-    OculusHead head(Model::M750d);
     const std::string good = fireBytes(1, 2, 0, kMetres, 4.0);
     Bytes oversized(16);
     oversized.u16(0, 0x4F53).u16(6, 0x15).u32(10, 1u << 30);

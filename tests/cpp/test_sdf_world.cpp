@@ -39,14 +39,7 @@ std::string meshVisual(const std::string& name, const std::string& pose, const s
            s + " " + s + "</scale></mesh></geometry></visual></link></model>";
 }
 
-std::string errorOf(const fs::path& file, const scene::ResourceResolver& resolver = scene::ResourceResolver()) {
-    try {
-        scene::loadSdfWorld(file, resolver);
-    } catch (const scene::SceneError& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::sceneError;
 
 }  // namespace
 
@@ -152,13 +145,13 @@ TEST(SdfWorld, EveryMeshFormatRendersWithTrueNormals) {
 }
 
 TEST(SdfWorld, AMissingSceneFileIsNamed) {
-    EXPECT_NE(errorOf("/nonexistent/world.sdf").find("scene file not found: /nonexistent/world.sdf"), std::string::npos);
+    EXPECT_NE(sceneError("/nonexistent/world.sdf").find("scene file not found: /nonexistent/world.sdf"), std::string::npos);
 }
 
 TEST(SdfWorld, MalformedSdfNamesTheFile) {
     TempDir dir;
     const auto file = dir.write("bad.sdf", "<sdf version=\"1.9\"><world name=\"w\"><model name=\"m\">");
-    const std::string e = errorOf(file);
+    const std::string e = sceneError(file);
     EXPECT_NE(e.find(file.string()), std::string::npos) << e;
     EXPECT_NE(e.find("invalid SDF"), std::string::npos) << e;
 }
@@ -167,14 +160,14 @@ TEST(SdfWorld, MalformedSdfNamesTheFile) {
 TEST(SdfWorld, AVersionThatIsNotANumberIsASceneError) {
     TempDir dir;
     const auto file = dir.write("bad.sdf", "<sdf version=\"1.,9\"><world name=\"w\"/></sdf>");
-    EXPECT_EQ(errorOf(file), file.string() + ": invalid SDF: libsdformat threw stoi (libsdformat 12 does for an "
+    EXPECT_EQ(sceneError(file), file.string() + ": invalid SDF: libsdformat threw stoi (libsdformat 12 does for an "
                                              "<sdf version> that is not a number, such as \"1.,9\")");
 }
 
 TEST(SdfWorld, AMissingMeshNamesTheUriTheVisualAndWhereItLooked) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(meshVisual("wreck", "0 0 0 0 0 0", "model://wreck/hull.dae")));
-    const std::string e = errorOf(file, scene::ResourceResolver({"/opt/models"}));
+    const std::string e = sceneError(file, scene::ResourceResolver({"/opt/models"}));
     EXPECT_NE(e.find("mesh not found: 'model://wreck/hull.dae'"), std::string::npos) << e;
     EXPECT_NE(e.find("wreck::link::visual"), std::string::npos) << e;
     EXPECT_NE(e.find("/opt/models/wreck/hull.dae"), std::string::npos) << e;
@@ -184,20 +177,20 @@ TEST(SdfWorld, AnUnreadableMeshIsNamed) {
     TempDir dir;
     fs::copy_file(dataDir() / "meshes" / "broken.stl", dir.path() / "broken.stl");
     const auto file = dir.write("w.sdf", world(meshVisual("m", "0 0 0 0 0 0", "broken.stl")));
-    const std::string e = errorOf(file);
+    const std::string e = sceneError(file);
     EXPECT_NE(e.find("broken.stl' could not be read by osgDB"), std::string::npos) << e;
 }
 
 TEST(SdfWorld, RemoteUrisAreRefused) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(meshVisual("m", "0 0 0 0 0 0", "https://example.org/m.dae")));
-    EXPECT_NE(errorOf(file).find("only file://, model:// and plain paths"), std::string::npos);
+    EXPECT_NE(sceneError(file).find("only file://, model:// and plain paths"), std::string::npos);
 }
 
 TEST(SdfWorld, AReflectivityOutsideZeroToOneNamesTheVisual) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(model("shiny", "0 0 0 0 0 0", "<box><size>1 1 1</size></box>", 1.5)));
-    const std::string e = errorOf(file);
+    const std::string e = sceneError(file);
     EXPECT_NE(e.find("shiny::link::visual: sonarsim:reflectivity must be within [0, 1], got 1.5"), std::string::npos) << e;
 }
 
@@ -206,14 +199,14 @@ TEST(SdfWorld, ANonNumericReflectivityNamesTheVisual) {
     const std::string visual = "<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry>"
                                "<box><size>1 1 1</size></box></geometry><sonarsim:reflectivity>shiny"
                                "</sonarsim:reflectivity></visual></link></model>";
-    const std::string e = errorOf(dir.write("w.sdf", world(visual)));
+    const std::string e = sceneError(dir.write("w.sdf", world(visual)));
     EXPECT_NE(e.find("m::l::v: sonarsim:reflectivity must be a number, got 'shiny'"), std::string::npos) << e;
 }
 
 TEST(SdfWorld, AnUnsupportedGeometryNamesTheVisual) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(model("pill", "0 0 0 0 0 0", "<capsule><radius>1</radius><length>2</length></capsule>")));
-    EXPECT_NE(errorOf(file).find("pill::link::visual: unsupported geometry"), std::string::npos);
+    EXPECT_NE(sceneError(file).find("pill::link::visual: unsupported geometry"), std::string::npos);
 }
 
 namespace {
@@ -254,8 +247,8 @@ TEST(SdfWorld, EachVisualFindsItsMaterialInOrderAndOnlyUsedOnesAreKept) {
 TEST(SdfWorld, AnUnknownMaterialNamesTheVisualAndTheKnownOnes) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(taggedBox("m", "v", "<sonarsim:material>cheese</sonarsim:material>")));
-    EXPECT_NE(errorOf(file).find("m::l::v: sonarsim:material 'cheese' is not a material (known: sand, silt, mud, "
+    EXPECT_NE(sceneError(file).find("m::l::v: sonarsim:material 'cheese' is not a material (known: sand, silt, mud, "
                                  "gravel, rock, steel, concrete)"),
               std::string::npos)
-        << errorOf(file);
+        << sceneError(file);
 }

@@ -96,14 +96,7 @@ TEST(Security, SymlinksAreFollowedAndTheirTargetsConfined) {
               std::string::npos);
 }
 
-std::string sceneError(const fs::path& sdf, const ResourceResolver& resolver) {
-    try {
-        scene::loadSdfWorld(sdf, resolver);
-    } catch (const SceneError& e) {
-        return e.what();
-    }
-    return "";
-}
+using test::sceneError;
 
 std::string sdfWith(const std::string& body) {
     return "<?xml version=\"1.0\"?><sdf version=\"1.9\"><world name=\"w\">" + body + "</world></sdf>";

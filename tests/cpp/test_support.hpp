@@ -13,6 +13,7 @@
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
 #include "gl/headless_context.hpp"
+#include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
 
 namespace sonarsim::test {
@@ -79,6 +80,17 @@ inline std::string yamlError(const std::string& text) {
         std::string msg = e.what();
         if (msg.rfind(file.string(), 0) == 0) msg = "FILE" + msg.substr(file.string().size());
         return msg;
+    }
+    return "";
+}
+
+// What loadSdfWorld throws for `file`, or "" if it loads.
+inline std::string sceneError(const std::filesystem::path& file,
+                              const scene::ResourceResolver& resolver = scene::ResourceResolver()) {
+    try {
+        scene::loadSdfWorld(file, resolver);
+    } catch (const scene::SceneError& e) {
+        return e.what();
     }
     return "";
 }

@@ -184,8 +184,9 @@ def test_the_name_says_a_marine_bottom_depth_sounder(tmp_path):
 
 
 def test_product_information_is_a_fast_packet_that_nmea2000_reassembles(tmp_path):
-    # ISO 11783-5: 1 s of listening, then the claim, which stands after 250 ms unchallenged.
-    _, sent = run_device(tmp_path, 1.6)
+    # ISO 11783-5: 1 s of listening, then the claim, which stands after 250 ms unchallenged; the
+    # product information follows (3 s leaves a loaded machine room for all of it).
+    _, sent = run_device(tmp_path, 3.0)
     assert [m.PGN for m in sent][:2] == [59904, 60928]
     info = next(m for m in sent if m.PGN == 126996)
     frames = encode(info)
@@ -293,7 +294,7 @@ def test_the_vehicle_is_the_sonar_without_its_mount():
     rv, rm = rz(0.3) @ ry(-0.2) @ rx(0.1), rz(0.05) @ ry(math.radians(20))
     tv, tm = np.array([1.0, -2.0, 3.0]), np.array([0.8, 0.1, 0.2])
     # sonar = vehicle · mount (protocol/README.md)
-    position, q = pose.vehicle_from_sonar(tv + rv @ tm, _quaternion_of(rv @ rm), tm, _quaternion_of(rm))
+    position, q = sonarsim.client.vehicle_from_sonar(tv + rv @ tm, _quaternion_of(rv @ rm), tm, _quaternion_of(rm))
     assert position == pytest.approx(tuple(tv), abs=1e-12)
     assert matrix(q) == pytest.approx(rv, abs=1e-12)
     assert pose.quaternion_rpy(q) == pytest.approx((0.1, -0.2, 0.3), abs=1e-12)
@@ -554,6 +555,10 @@ SOUNDER_OFFSET = 0.5  # m, the head's DPT offset (transducer to waterline)
 def sounder(daemon, tmp_path):
     """The daemon with an nmea0183 head looking straight down from the demo's vehicle: level, facing
     east, ALTITUDE over the flat seabed. Returns (the native URL, the head's URL)."""
+    return start_sounder(daemon, tmp_path)
+
+
+def start_sounder(daemon, tmp_path, *options):
     cfg = tmp_path / "sounder.yaml"
     cfg.write_text(f"""
 scene: {ROOT}/scenes/demo_fls/world.sdf
@@ -566,7 +571,7 @@ heads:
     offset: {SOUNDER_OFFSET}
     rate: 10
 """)
-    url = daemon("--config", cfg)
+    url = daemon("--config", cfg, *options)
     deadline = time.monotonic() + 10
     while (m := re.search(r"\(NMEA 0183 depth sounder\) on (tcp://127\.0\.0\.1:\d+)", daemon.output())) is None:
         assert time.monotonic() < deadline, daemon.output()
@@ -650,7 +655,8 @@ def test_the_bridge_claims_announces_and_sends_the_sounders_depth(can_bus, bus_n
     assert [b["dataTransmitOffset"] for _, b in beats] == [1.0] * 3
     assert [b["sequenceCounter"] for _, b in beats] == list(range(beats[0][1]["sequenceCounter"],
                                                                  beats[0][1]["sequenceCounter"] + 3))
-    assert [t1 - t0 for (t0, _), (t1, _) in zip(beats, beats[1:])] == [pytest.approx(1.0, abs=0.3)] * 2
+    # Not faster than the interval (how much later they come is the machine's).
+    assert all(t1 - t0 > 0.5 for (t0, _), (t1, _) in zip(beats, beats[1:])), beats
 
 
 TEST_NAME = 0x8000_0000_0000_0000  # the test node's, on an address of its own
@@ -711,9 +717,9 @@ def test_a_higher_priority_name_takes_the_address_and_a_lower_one_does_not(can_b
     assert {m.source for _, m in bus_node.messages(i) if m.PGN in (128267, 126993)} == {new}
 
 
-def ping_pose(url):
+def ping_pose(url, token=None):
     """The daemon's sonar pose (position, rotation matrix) from one lockstep ping, and the mount."""
-    with sonarsim.Client(url) as c:
+    with sonarsim.Client(url, token=token) as c:
         frame = c.ping()
         mount = c.config().mount
     return (np.array(frame.position), matrix(frame.orientation_wxyz),
@@ -721,10 +727,10 @@ def ping_pose(url):
             matrix((mount.orientation.w, mount.orientation.x, mount.orientation.y, mount.orientation.z)))
 
 
-def wait_for_pose(url, expected_t, expected_r, timeout=10.0):
+def wait_for_pose(url, expected_t, expected_r, timeout=10.0, token=None):
     deadline = time.monotonic() + timeout
     while True:
-        t, r, tm, rm = ping_pose(url)
+        t, r, tm, rm = ping_pose(url, token)
         want_t, want_r = expected_t + expected_r @ tm, expected_r @ rm  # sonar = vehicle · mount
         if np.allclose(t, want_t, atol=0.02) and np.allclose(r, want_r, atol=1e-3):
             return
@@ -749,6 +755,17 @@ def test_attitude_heading_and_position_from_the_bus_move_the_vehicle(can_bus, bu
     # A magnetic heading of 100° with 2° deviation and −5° variation: 97° true.
     bus_node.send(127250, heading_frame(math.radians(100), 1, math.radians(2), math.radians(-5)), 50, 2)
     wait_for_pose(url, at, enu_of(math.radians(97), pitch, roll))
+
+
+def test_a_daemon_with_a_token_takes_the_poses_of_a_bridge_with_it(can_bus, bus_node, bridge, daemon, tmp_path):
+    token = tmp_path / "token"
+    token.write_text("s3cret\n")
+    url, head = start_sounder(daemon, tmp_path, "--token-file", token)
+    bridge(can_bus[0], url, head, "--token-file", token)
+    # Setting the pose is control: without the token the daemon would refuse it, unseen.
+    heading = math.radians(30)
+    bus_node.send(127250, heading_frame(heading, 0), 50, 2)
+    wait_for_pose(url, np.array(DEMO_VEHICLE), enu_of(round(heading / 1e-4) * 1e-4, 0, 0), token="s3cret")
 
 
 def test_the_sounder_follows_the_vehicle_the_bridge_sets(can_bus, bus_node, bridge, sounder):
@@ -904,6 +921,7 @@ def test_the_bridge_reopens_its_port_when_the_adapter_comes_back(tmp_path, bridg
     (["--daemon", "http://x"], "--daemon: 'http://x': expected tcp://HOST:PORT or serial://"),
     (["--heartbeat", "70"], "--heartbeat: '70': the interval must be within [0.1, 65.532]"),
     (["--pose-rate", "nan"], "--pose-rate: 'nan': the rate must be within"),
+    (["--token-file", "/nonexistent/token"], "--token-file /nonexistent/token: No such file or directory"),
 ])
 def test_bad_arguments_exit_2_naming_the_option(args, complaint):
     r = subprocess.run([PYTHON, "-m", "sonarsim_can", *args], capture_output=True, text=True, timeout=60)

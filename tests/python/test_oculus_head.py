@@ -210,7 +210,8 @@ def test_the_mode_picks_the_fan_and_percent_is_of_its_longest_range(daemon, tmp_
     r = decode(client.message())
     assert r["frequency"] == 2.1e6
     assert r["n_ranges"] * r["range_resolution"] == pytest.approx(5.0)
-    assert r["bearings"][0] == round((-30.0 + 60.0 / 512) * 100)  # HF's 60° in 256 beams
+    # HF's fan: the preset's 60° (as remembered, presets.cpp) in 256 beams, not LF's 130°.
+    assert r["bearings"][0] == round((-30.0 + 60.0 / 512) * 100)
     client.close()
 
 

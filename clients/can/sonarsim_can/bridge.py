@@ -34,6 +34,7 @@ SINGLE_FRAME_BYTES = 8
 @dataclass
 class Options:
     daemon: str = "tcp://127.0.0.1:4750"
+    token: str | None = None  # the daemon's (sonarsim.client.token_from)
     depth_from: str = "tcp://127.0.0.1:10110"
     interface: str = "socketcan"
     channel: str = "can0"
@@ -51,7 +52,7 @@ class Bridge:
 
     def __init__(self, options: Options):
         self.options = options
-        self.link = DaemonLink(options.daemon)
+        self.link = DaemonLink(options.daemon, options.token)
         self.pose: VehiclePose | None = None  # None until the daemon's is known
         self._pose_changed = asyncio.Event()
         self.device = None

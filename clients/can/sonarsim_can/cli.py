@@ -19,7 +19,7 @@ import signal
 import sys
 from pathlib import Path
 
-from sonarsim.client import parse_url
+from sonarsim.client import parse_url, token_from
 
 from sonarsim_can import depth
 from sonarsim_can.bridge import Bridge, Options
@@ -72,6 +72,8 @@ def parse_args(argv: list[str] | None = None) -> Options:
                                 "as PGN 128267, the vehicle pose in from PGNs 127257, 127250 and 129025.")
     p.add_argument("--daemon", type=_daemon_url, default=d.daemon, metavar="URL",
                    help=f"sonarsimd's native port (default {d.daemon})")
+    p.add_argument("--token-file", metavar="FILE",
+                   help="the daemon's token (first line), if it has one; default $SONARSIM_TOKEN")
     p.add_argument("--depth-from", type=_depth_url, default=d.depth_from, metavar="URL",
                    help=f"the daemon's nmea0183 head, tcp://HOST:PORT (default {d.depth_from})")
     p.add_argument("--interface", default=d.interface,
@@ -101,7 +103,11 @@ def parse_args(argv: list[str] | None = None) -> Options:
     if not a.verbose:
         for name in ("nmea2000", "can"):
             logging.getLogger(name).setLevel(logging.WARNING)
-    return Options(daemon=a.daemon, depth_from=a.depth_from, interface=a.interface, channel=a.channel,
+    try:
+        token = token_from(a.token_file)
+    except ValueError as e:
+        p.error(f"--token-file {e}")
+    return Options(daemon=a.daemon, token=token, depth_from=a.depth_from, interface=a.interface, channel=a.channel,
                    bitrate=a.bitrate, address=a.address, origin=a.origin, z=a.z, pose_rate=a.pose_rate,
                    heartbeat=a.heartbeat, state=a.state)
 

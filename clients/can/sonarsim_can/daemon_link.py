@@ -6,9 +6,10 @@ import logging
 from typing import Sequence
 
 from sonarsim import Client
+from sonarsim.client import vehicle_from_sonar
 from sonarsim.wire import CodedError
 
-from sonarsim_can.pose import quaternion_rpy, vehicle_from_sonar
+from sonarsim_can.pose import quaternion_rpy
 
 logger = logging.getLogger(__name__)
 
@@ -20,14 +21,15 @@ class DaemonLink:
     """One connection, opened on first use and again after a failure. Not thread-safe: the bridge
     calls it from one worker at a time."""
 
-    def __init__(self, url: str, timeout: float = 5.0):
+    def __init__(self, url: str, token: str | None = None, timeout: float = 5.0):
         self.url = url
+        self.token = token  # the daemon's, if it has one: setting the pose is control
         self.timeout = timeout
         self._client: Client | None = None
 
     def _connected(self) -> Client:
         if self._client is None:
-            self._client = Client(self.url, timeout=self.timeout, name="sonarsim-can")
+            self._client = Client(self.url, timeout=self.timeout, name="sonarsim-can", token=self.token)
             logger.info("daemon %s connected", self.url)
         return self._client
 

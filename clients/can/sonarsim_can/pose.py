@@ -66,27 +66,6 @@ def quaternion_rpy(q: Sequence[float]) -> tuple[float, float, float]:
             math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
 
 
-def _multiply(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float, float]:
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
-
-
-def _rotate(q: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
-    w, x, y, z = _multiply(_multiply(q, (0.0, *v)), (q[0], -q[1], -q[2], -q[3]))
-    return x, y, z
-
-
-def vehicle_from_sonar(sonar_position: Sequence[float], sonar_q: Sequence[float],
-                       mount_position: Sequence[float], mount_q: Sequence[float]):
-    """The vehicle's pose in the world, (position, quaternion), from a sonar's pose in the world and
-    its mount on the vehicle (sonar = vehicle · mount, protocol/README.md)."""
-    q = _multiply(sonar_q, (mount_q[0], -mount_q[1], -mount_q[2], -mount_q[3]))
-    offset = _rotate(q, mount_position)
-    return tuple(s - o for s, o in zip(sonar_position, offset)), q
-
-
 @dataclass
 class VehiclePose:
     """The vehicle's pose as the bus last told it: position in the world (ENU, m) and NED attitude (rad).

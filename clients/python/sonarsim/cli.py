@@ -27,7 +27,8 @@ from typing import Iterator
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.client import DEFAULT_URL, Client, ServerError, decode_frame, enum_names, parse_url, ping_rate
+from sonarsim.client import (DEFAULT_URL, Client, ServerError, decode_frame, enum_names, parse_url, ping_rate,
+                             rotate, token_from, vehicle_from_sonar)
 from sonarsim.frame import Frame
 
 PROG = "sonarsim"
@@ -66,17 +67,10 @@ def _positive_float(text: str) -> float:
 
 
 def _token(args: argparse.Namespace) -> str | None:
-    """The server's token: --token-file's first line, else $SONARSIM_TOKEN, else none."""
-    if args.token_file:
-        try:
-            with open(args.token_file, encoding="utf-8") as f:
-                token = f.readline().rstrip("\r\n")
-        except OSError as e:
-            raise CliError(f"--token-file {args.token_file}: {e.strerror or e}") from None
-        if not token:
-            raise CliError(f"--token-file {args.token_file}: the file is empty")
-        return token
-    return os.environ.get("SONARSIM_TOKEN") or None
+    try:
+        return token_from(args.token_file)
+    except ValueError as e:
+        raise CliError(f"--token-file {e}") from None
 
 
 def _connect(args: argparse.Namespace) -> Client:
@@ -117,29 +111,15 @@ def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def _qmul(a: tuple, b: tuple) -> tuple:
-    """The Hamilton product of quaternions (w, x, y, z)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
-
-
-def _rotate(q: tuple, v: tuple) -> tuple:
-    return _qmul(_qmul(q, (0.0, *v)), (q[0], -q[1], -q[2], -q[3]))[1:]
-
-
 def _driven(client: Client, sonar: str, config: pb.SonarConfig, speed: float) -> Iterator[Frame]:
     """Lockstep pings, one per ping interval, of a vehicle driven level along its heading at `speed`
     m/s from where it is: the first ping's sonar pose less the sonar's mount."""
     first = client.ping(sonar)
     yield first
-    m = config.mount.orientation
-    mount = (m.w, m.x, m.y, m.z) if (m.w, m.x, m.y, m.z) != (0, 0, 0, 0) else (1.0, 0.0, 0.0, 0.0)
-    q = _qmul(first.orientation_wxyz, (mount[0], -mount[1], -mount[2], -mount[3]))
-    offset = _rotate(q, (config.mount.position.x, config.mount.position.y, config.mount.position.z))
-    start = [p - o for p, o in zip(first.position, offset)]
-    ahead = _rotate(q, (1.0, 0.0, 0.0))
+    m = config.mount
+    start, q = vehicle_from_sonar(first.position, first.orientation_wxyz, (m.position.x, m.position.y, m.position.z),
+                                  (m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z))
+    ahead = rotate(q, (1.0, 0.0, 0.0))
     level = math.hypot(ahead[0], ahead[1])
     if level < 1e-9:
         raise CliError("--drive: the vehicle points straight up or down; it has no heading")

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import collections
 import math
+import os
 import socket
 import urllib.parse
 from dataclasses import dataclass
@@ -43,6 +44,32 @@ def pose3(position: Sequence[float] = (0.0, 0.0, 0.0), rpy: Sequence[float] = (0
     m.orientation.y = cr * sp * cy + sr * cp * sy
     m.orientation.z = cr * cp * sy - sr * sp * cy
     return m
+
+
+def _multiply(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float, float]:
+    """The Hamilton product of quaternions (w, x, y, z)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+
+
+def rotate(q: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
+    """The vector `v` turned by the unit quaternion `q` (w, x, y, z)."""
+    _, x, y, z = _multiply(_multiply(q, (0.0, *v)), (q[0], -q[1], -q[2], -q[3]))
+    return x, y, z
+
+
+def vehicle_from_sonar(sonar_position: Sequence[float], sonar_q: Sequence[float],
+                       mount_position: Sequence[float], mount_q: Sequence[float]):
+    """The vehicle's pose in the world, (position, quaternion), from a sonar's pose in the world and
+    its mount on the vehicle (sonar = vehicle · mount, protocol/README.md). A mount quaternion of all
+    zeros, a Pose3 whose orientation was never set, is the identity."""
+    if tuple(mount_q) == (0, 0, 0, 0):
+        mount_q = (1.0, 0.0, 0.0, 0.0)
+    q = _multiply(sonar_q, (mount_q[0], -mount_q[1], -mount_q[2], -mount_q[3]))
+    offset = rotate(q, mount_position)
+    return tuple(s - o for s, o in zip(sonar_position, offset)), q
 
 
 def enum_names(enum, prefix: str) -> list[str]:
@@ -169,6 +196,22 @@ class Address:
     port: int = 0      # tcp
     path: str = ""     # serial
     baud: int = 115200  # serial
+
+
+def token_from(token_file: str | os.PathLike | None = None) -> str | None:
+    """A server's token, as a tool given --token-file takes it: the file's first line (less its
+    newline), else $SONARSIM_TOKEN, else None. ValueError naming the file if it cannot be read or
+    is empty."""
+    if token_file:
+        try:
+            with open(token_file, encoding="utf-8") as f:
+                token = f.readline().rstrip("\r\n")
+        except OSError as e:
+            raise ValueError(f"{token_file}: {e.strerror or e}") from None
+        if not token:
+            raise ValueError(f"{token_file}: the file is empty")
+        return token
+    return os.environ.get("SONARSIM_TOKEN") or None
 
 
 def parse_url(url: str) -> Address:

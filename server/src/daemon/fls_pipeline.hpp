@@ -16,6 +16,13 @@ struct StageTimings {
     double readbackMs = 0.0;
     double binningMs = 0.0;
     double totalMs = 0.0;
+    StageTimings& operator+=(const StageTimings& t) {
+        renderMs += t.renderMs;
+        readbackMs += t.readbackMs;
+        binningMs += t.binningMs;
+        totalMs += t.totalMs;
+        return *this;
+    }
 };
 
 class FlsPipeline {

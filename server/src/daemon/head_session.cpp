@@ -84,10 +84,11 @@ void HeadSession::act(heads::Reaction reaction) {
     for (auto& m : reaction.messages) {
         if (queue_.size() >= kMaxQueued) {
             // A host that sends but does not read: what it would not read is dropped, not kept.
-            if (dropped_++ == 0) std::cerr << "sonarsimd: " << channel_->peer() << ": not read; dropping replies\n";
+            if (!dropping_) std::cerr << "sonarsimd: " << channel_->peer() << ": not read; dropping replies\n";
+            dropping_ = true;
             continue;
         }
-        dropped_ = 0;
+        dropping_ = false;
         queue_.push_back(std::move(m));
     }
     if (!writing_) write();

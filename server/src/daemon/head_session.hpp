@@ -78,7 +78,7 @@ private:
     std::deque<std::string> queue_;  // whole messages; the front is being written while writing_
     bool writing_ = false;
     enum class State { Open, Stopping, Closed } state_ = State::Open;
-    std::uint64_t dropped_ = 0;  // messages dropped since the queue was last below kMaxQueued
+    bool dropping_ = false;  // replies are being dropped: said once, until the queue has room again
     asio::steady_timer retry_;  // a line's pause after a read error
     asio::steady_timer delay_;  // the head's delay or ping interval, and the motor, before a ping
     asio::steady_timer pace_;   // the line's rate, between frames

@@ -120,10 +120,7 @@ Delivery RenderThread::render(std::size_t index, const Pose& vehicle, double sta
         frame = sonar::sideScanPing(*s.spec.sss, sonarPose, [&](const Pose& channel) {
             StageTimings t;
             sonar::SonarFrame line = s.pipeline->ping(channel, stamp, &t);
-            d.timings.renderMs += t.renderMs;
-            d.timings.readbackMs += t.readbackMs;
-            d.timings.binningMs += t.binningMs;
-            d.timings.totalMs += t.totalMs;
+            d.timings += t;
             return line;
         });
     } else {

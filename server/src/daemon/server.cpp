@@ -71,7 +71,7 @@ Server::Server(asio::io_context& io, const RunConfig& config, std::string glRend
 void Server::accept(std::unique_ptr<io::ByteChannel> channel) {
     if (stopping_) return channel->close();
     auto session = std::make_shared<Session>(nextSession_++, std::move(channel), *this, config_.clientQueue);
-    ++connections_;
+    ++accepted_;
     sessions_[session->id()] = session;
     session->start();
 }
@@ -177,7 +177,7 @@ v1::Envelope Server::stats() const {
         c.set_errors(session->counters().errors);
     }
     st.set_frames_dropped(framesDropped_);
-    st.set_connections(connections_);
+    st.set_connections(accepted_);
     return e;
 }
 

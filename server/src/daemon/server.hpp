@@ -69,7 +69,7 @@ private:
     std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
     std::map<std::uint64_t, std::shared_ptr<HeadSession>> heads_;
     bool stopping_ = false;  // stop() was called: new channels are closed at once
-    std::uint64_t nextSession_ = 1, connections_ = 0, framesDropped_ = 0;
+    std::uint64_t nextSession_ = 1, accepted_ = 0, framesDropped_ = 0;  // accepted_: connections ever, for Stats
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 

@@ -211,7 +211,7 @@ void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, c
     // An element libsdformat made itself names no file it read ("<data-string>", or nothing).
     const fs::path named(element->FilePath());
     std::error_code ec;
-    const fs::path file = named.empty() || !fs::is_regular_file(named, ec) ? includer : named;
+    const fs::path file = named.empty() || named == includer || !fs::is_regular_file(named, ec) ? includer : named;
     if (file != includer)
         if (const auto why = resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
             throw SceneError(*why);

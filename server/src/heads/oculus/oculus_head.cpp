@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "acoustics/decibels.hpp"
 #include "acoustics/echo_model.hpp"
@@ -173,13 +174,15 @@ std::string OculusHead::answer(const Ping& p, const sonar::SonarFrame& frame) co
     m.nBeams = std::uint16_t(fan.beams);
     for (const float azimuth : frame.beamAzimuths)
         m.bearings.push_back(std::int16_t(std::lround(rad2deg(double(azimuth)) * 100.0)));
-    // Beam-major energy to rows of beams, nearest row first.
-    const std::size_t beams = frame.beams(), bins = frame.bins();
-    std::vector<float> rows(frame.data.size());
+    // Beam-major energy to rows of beams, nearest row first: the codes are
+    // turned, 1 or 2 bytes each, not the floats.
+    const std::size_t beams = frame.beams(), bins = frame.bins(), size = wide ? 2 : 1;
+    const std::string codes = sonar::encodeSamples(
+        frame.data, wide ? sonar::SampleType::U16 : sonar::SampleType::U8, fan.dbMin, fan.dbMax);
+    m.samples.resize(codes.size());
     for (std::size_t b = 0; b < beams; ++b)
-        for (std::size_t k = 0; k < bins; ++k) rows[k * beams + b] = frame.data[b * bins + k];
-    const sonar::SampleType type = wide ? sonar::SampleType::U16 : sonar::SampleType::U8;
-    m.samples = sonar::encodeSamples(rows, type, fan.dbMin, fan.dbMax);
+        for (std::size_t k = 0; k < bins; ++k)
+            std::memcpy(&m.samples[(k * beams + b) * size], &codes[(b * bins + k) * size], size);
     if (p.applied.flags & flag::SendGain) m.rowGains = p.rowGains;
     return m.encode();
 }
