@@ -13,7 +13,9 @@
 #include "acoustics/material.hpp"
 #include "acoustics/propagation.hpp"
 #include "acoustics/sound_speed.hpp"
+#include "acoustics/fast_math.hpp"
 #include "acoustics/speckle.hpp"
+#include "parallel/worker_pool.hpp"
 
 using namespace sonarsim::acoustics;
 
@@ -267,4 +269,43 @@ TEST(Materials, SurfaceLawsAreLambertOrImpedanceAndNameBadFields) {
     EXPECT_EQ(error(Material{"x", std::nullopt, std::nullopt, std::nullopt, 0.0}),
               "x: needs lambert_mu, or density and sound_speed");
     for (const auto& m : builtinMaterials()) EXPECT_EQ(error(m), "") << m.name;
+}
+
+// The inlined transcendental functions against libm, over their whole domain.
+TEST(FastMath, NegLogMatchesLibmToItsBound) {
+    for (double u = 1.0; u > 1e-300; u *= 0.9137)
+        EXPECT_NEAR(negLog(u), -std::log(u), 1e-13 * std::max(1.0, -std::log(u))) << u;
+    EXPECT_EQ(negLog(1.0), 0.0);
+    EXPECT_NEAR(negLog(0x1.0p-53), 53 * std::log(2.0), 1e-12);  // uniformOf's smallest value
+}
+
+TEST(FastMath, SinCosOfTurnsMatchesLibmInEveryQuadrant) {
+    for (double t = -3.0; t <= 3.0; t += 0.001) {
+        const SinCos sc = sinCosTurns(t);
+        EXPECT_NEAR(sc.sin, std::sin(2 * M_PI * t), 1e-14) << t;
+        EXPECT_NEAR(sc.cos, std::cos(2 * M_PI * t), 1e-14) << t;
+    }
+    // Far from 0 the reduction keeps the fraction of a turn: 14,000 turns is 30 m at 700 kHz.
+    const SinCos far = sinCosTurns(14000.125);
+    EXPECT_NEAR(far.sin, std::sqrt(0.5), 1e-11);
+    EXPECT_NEAR(far.cos, std::sqrt(0.5), 1e-11);
+    EXPECT_EQ(sinCosTurns(0.25).sin, 1.0);
+    EXPECT_EQ(sinCosTurns(0.5).cos, -1.0);
+}
+
+TEST(WorkerPool, RunsEveryShareOnceAndRethrows) {
+    sonarsim::parallel::WorkerPool pool(3);
+    std::vector<int> ran(3, 0);
+    for (int round = 0; round < 50; ++round) pool.run([&](std::size_t s) { ++ran[s]; });
+    EXPECT_EQ(ran, (std::vector<int>{50, 50, 50}));
+    std::vector<int> covered(10, 0);
+    pool.forRanges(10, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) ++covered[i];
+    });
+    EXPECT_EQ(covered, std::vector<int>(10, 1));
+    EXPECT_THROW(pool.run([](std::size_t s) {
+        if (s == 2) throw std::runtime_error("share 2");
+    }), std::runtime_error);
+    pool.run([&](std::size_t s) { ++ran[s]; });  // still serves after a failure
+    EXPECT_EQ(ran, (std::vector<int>{51, 51, 51}));
 }

@@ -1,6 +1,7 @@
 // Energy-consistent range binning.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -220,4 +221,58 @@ TEST(RangeBinner, SumsAreExactWhateverTheOrder) {
     const auto bins = spread(w, {a, b, c});
     EXPECT_EQ(bins[98], 0.0f);
     EXPECT_GT(bins[97], 0.0f);
+}
+
+TEST(RangeBinner, ATrapezoidsBinsAreItsExactIntegralsAndEndCleanly) {
+    // Any trapezoid inside the window, against the integral of its density over each bin
+    // (closed form: quadratic on the ramps, linear on the plateau); past its end, exactly 0.
+    const RangeWindow w{0.0, 64.0, 64};
+    for (float x0 : {3.0f, 3.37f, 10.999f})
+        for (float width : {0.05f, 0.9f, 1.5f, 7.25f, 40.0f})
+            for (float rampShare : {0.002f, 0.1f, 0.25f, 0.5f}) {
+                const float x1 = x0 + width, ramp = rampShare * width;
+                sonar::BinAccumulator acc(1, w);
+                acc.addTrapezoidUnits(0, x0, x1, ramp, 1e-3f);
+                std::vector<float> out;
+                acc.finish(out);
+                const double top = 1e-3 / (double(x1 - x0) - ramp);
+                auto below = [&](double x) {
+                    const double t = std::clamp(x - x0, 0.0, double(x1 - x0)), rest = double(x1 - x0) - t;
+                    if (t <= ramp) return top * t * t / (2 * ramp);
+                    if (rest <= ramp) return 1e-3 - top * rest * rest / (2 * ramp);
+                    return top * (t - ramp / 2.0);
+                };
+                for (int k = 0; k < 64; ++k) {
+                    const double exact = below(k + 1.0) - below(k);
+                    EXPECT_NEAR(out[size_t(k)], exact, 1e-9 + 1e-5 * exact) << x0 << " " << width << " " << rampShare << " bin " << k;
+                    if (k > x1) EXPECT_EQ(out[size_t(k)], 0.0f) << x0 << " " << width << " " << rampShare << " bin " << k;
+                }
+            }
+}
+
+TEST(RangeBinner, ARampThatRoundingMadeLongerThanHalfTheWidthKeepsTheEnergy) {
+    // x1 − x0 rounds to 0 while the ramp, from the same gradients, does not: the tap is a point.
+    sonar::BinAccumulator acc(1, {0.0, 50.0, 500});
+    acc.addTrapezoidUnits(0, 200.5f, 200.5f, 2.3e-8f, 1e-5f);
+    acc.addTrapezoidUnits(0, 300.25f, 300.25f + 1e-3f, 0.7e-3f, 1e-5f);
+    std::vector<float> out;
+    acc.finish(out);
+    EXPECT_NEAR(out[200], 1e-5, 1e-11);
+    EXPECT_NEAR(out[300], 1e-5, 1e-11);
+    EXPECT_NEAR(sum(out), 2e-5, 1e-11);
+}
+
+TEST(RangeBinner, BeamsFinishedApartEqualTheWholeFinish) {
+    sonar::BinAccumulator acc(4, {0.0, 10.0, 100});
+    for (int b = 0; b < 4; ++b) acc.addTrapezoidUnits(b, 10.0f + b, 30.0f + 3 * b, 2.0f, 1e-3f * (b + 1));
+    std::vector<float> whole, parts(400);
+    acc.finish(whole);
+    acc.finishBeams(parts, 0, 1);
+    acc.finishBeams(parts, 1, 4);
+    EXPECT_EQ(whole, parts);
+    acc.clearBeams(1, 3);
+    acc.finish(whole);
+    EXPECT_GT(sum(std::vector<float>(whole.begin(), whole.begin() + 100)), 0.0);
+    EXPECT_EQ(sum(std::vector<float>(whole.begin() + 100, whole.begin() + 300)), 0.0);
+    EXPECT_GT(sum(std::vector<float>(whole.begin() + 300, whole.end())), 0.0);
 }

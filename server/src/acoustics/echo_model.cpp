@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "acoustics/beam_pattern.hpp"
 #include "acoustics/decibels.hpp"
+#include "acoustics/fast_math.hpp"
 #include "acoustics/speckle.hpp"
 
 namespace sonarsim::acoustics {
@@ -47,10 +49,11 @@ std::vector<double> beamKernel(double spacing, double beamWidth, double floorDb,
     return out;
 }
 
-void convolveRange(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel) {
+void convolveRange(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel, int first,
+                   int end) {
     std::vector<double> row(static_cast<size_t>(bins));
     const int n = static_cast<int>(kernel.size());
-    for (int b = 0; b < beams; ++b) {
+    for (int b = first; b < (end < 0 ? beams : end); ++b) {
         float* d = data.data() + static_cast<size_t>(b) * bins;
         std::fill(row.begin(), row.end(), 0.0);
         for (int j = 0; j < bins; ++j) {
@@ -62,22 +65,33 @@ void convolveRange(std::vector<float>& data, int beams, int bins, const std::vec
     }
 }
 
+void convolveBeams(const std::vector<float>& in, std::vector<float>& out, int beams, int bins,
+                   const std::vector<double>& kernel, int first, int end) {
+    const int n = static_cast<int>(kernel.size());
+    const std::vector<float> weights(kernel.begin(), kernel.end());
+    // Float sums over whole rows of bins, which the compiler vectorises: the
+    // kernel's weights fall to the side-lobe floor, far above float's resolution.
+    for (int b = first; b < end; ++b) {
+        float* acc = out.data() + static_cast<size_t>(b) * bins;
+        const float* centre = in.data() + static_cast<size_t>(b) * bins;
+        for (int j = 0; j < bins; ++j) acc[j] = weights[0] * centre[j];
+        for (int m = 1; m < n; ++m) {
+            const float w = weights[size_t(m)];
+            const float* below = b - m >= 0 ? in.data() + static_cast<size_t>(b - m) * bins : nullptr;
+            const float* above = b + m < beams ? in.data() + static_cast<size_t>(b + m) * bins : nullptr;
+            if (below && above)
+                for (int j = 0; j < bins; ++j) acc[j] += w * (below[j] + above[j]);
+            else if (below || above) {
+                const float* s = below ? below : above;
+                for (int j = 0; j < bins; ++j) acc[j] += w * s[j];
+            }
+        }
+    }
+}
+
 void convolveBeams(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel) {
     const std::vector<float> in = data;
-    const int n = static_cast<int>(kernel.size());
-    std::vector<double> acc(static_cast<size_t>(bins));
-    for (int b = 0; b < beams; ++b) {
-        std::fill(acc.begin(), acc.end(), 0.0);
-        for (int m = -(n - 1); m < n; ++m) {
-            const int src = b + m;
-            if (src < 0 || src >= beams) continue;
-            const double w = kernel[size_t(std::abs(m))];
-            const float* s = in.data() + static_cast<size_t>(src) * bins;
-            for (int j = 0; j < bins; ++j) acc[size_t(j)] += w * s[j];
-        }
-        float* d = data.data() + static_cast<size_t>(b) * bins;
-        for (int j = 0; j < bins; ++j) d[j] = static_cast<float>(acc[size_t(j)]);
-    }
+    convolveBeams(in, data, beams, bins, kernel, 0, beams);
 }
 
 EchoModel::EchoModel(const AcousticConfig& config, const EchoGeometry& g) : config_(config), geometry_(g) {
@@ -105,32 +119,47 @@ EchoModel::EchoModel(const AcousticConfig& config, const EchoGeometry& g) : conf
     if (unity) combined_.clear();
 }
 
-void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckle, std::uint64_t ping) const {
+void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckle, std::uint64_t ping,
+                      parallel::WorkerPool* pool) const {
     const int beams = geometry_.beams, bins = geometry_.bins;
-    if (pulse_.size() > 1) convolveRange(data, beams, bins, pulse_);
-    if (beamLeak_.size() > 1) convolveBeams(data, beams, bins, beamLeak_);
-    if (config_.speckle && speckle)
-        for (size_t i = 0; i < data.size(); ++i) data[i] *= (*speckle)[i];
-    if (noise_ > 0.0) {
-        // Noise enters at the receiver, before the TVG, which then lifts it with range.
-        const std::uint64_t key = mixKey(mixKey(geometry_.seed, 0x6E6F697365ull), ping);
-        for (int b = 0; b < beams; ++b)
-            for (int k = 0; k < bins; ++k) {
-                const size_t i = static_cast<size_t>(b) * bins + k;
-                const double n = -std::log(uniformOf(mixKey(key, i))) * noise_;  // exponential: Rayleigh amplitude
-                data[i] = static_cast<float>((data[i] * propagation_[size_t(k)] + n) * gain_[size_t(k)]);
-            }
-    } else if (!combined_.empty()) {
-        for (int b = 0; b < beams; ++b) {
+    const auto forBeams = [&](const std::function<void(int, int)>& stage) {
+        if (!pool) return stage(0, beams);
+        pool->forRanges(size_t(beams), [&](size_t first, size_t end) { stage(int(first), int(end)); });
+    };
+    if (pulse_.size() > 1) forBeams([&](int first, int end) { convolveRange(data, beams, bins, pulse_, first, end); });
+    if (beamLeak_.size() > 1) {
+        const std::vector<float> in = data;
+        forBeams([&](int first, int end) { convolveBeams(in, data, beams, bins, beamLeak_, first, end); });
+    }
+    const bool speckled = config_.speckle && speckle;
+    const float gainNoise = config_.gainNoiseDb > 0.0
+                                ? static_cast<float>(dbToPowerRatio(
+                                      config_.gainNoiseDb * normalOf(mixKey(mixKey(geometry_.seed, 0x6761696Eull), ping))))
+                                : 1.0f;
+    // Cell i's noise is the i-th draw of the splitmix64 stream seeded by the ping's key.
+    const std::uint64_t key = mixKey(mixKey(geometry_.seed, 0x6E6F697365ull), ping);
+    if (!speckled && noise_ <= 0.0 && combined_.empty() && gainNoise == 1.0f) return;
+    forBeams([&](int first, int end) {
+        for (int b = first; b < end; ++b) {
             float* d = data.data() + static_cast<size_t>(b) * bins;
-            for (int k = 0; k < bins; ++k) d[k] *= combined_[size_t(k)];
+            if (speckled) {
+                const float* s = speckle->data() + static_cast<size_t>(b) * bins;
+                for (int k = 0; k < bins; ++k) d[k] *= s[k];
+            }
+            if (noise_ > 0.0) {
+                // Noise enters at the receiver, before the TVG, which then lifts it with range.
+                for (int k = 0; k < bins; ++k) {
+                    const std::uint64_t i = static_cast<std::uint64_t>(b) * bins + k;
+                    const double n = negLog(uniformOf(key + i * kSplitmixGamma)) * noise_;  // exponential: Rayleigh amplitude
+                    d[k] = static_cast<float>((d[k] * propagation_[size_t(k)] + n) * gain_[size_t(k)]);
+                }
+            } else if (!combined_.empty()) {
+                for (int k = 0; k < bins; ++k) d[k] *= combined_[size_t(k)];
+            }
+            if (gainNoise != 1.0f)
+                for (int k = 0; k < bins; ++k) d[k] *= gainNoise;
         }
-    }
-    if (config_.gainNoiseDb > 0.0) {
-        const double n = normalOf(mixKey(mixKey(geometry_.seed, 0x6761696Eull), ping));
-        const float f = static_cast<float>(dbToPowerRatio(config_.gainNoiseDb * n));
-        for (float& v : data) v *= f;
-    }
+    });
 }
 
 }  // namespace sonarsim::acoustics

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "acoustics/acoustic_config.hpp"
+#include "parallel/worker_pool.hpp"
 
 namespace sonarsim::acoustics {
 
@@ -36,9 +37,14 @@ std::vector<double> pulseKernel(double widthBins);
 // axis, relative to its mean over the beam itself (kernel[0] = 1).
 // Offsets whose pattern envelope (1/x²) is below `floorDb` are left out.
 std::vector<double> beamKernel(double spacing, double beamWidth, double floorDb, int beams);
-// data[beam][bin] ← Σ_m kernel[m] · data[beam][bin − m]; energy past the last bin is lost.
-void convolveRange(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel);
-// data[beam][bin] ← Σ_m kernel[|m|] · data[beam + m][bin]; there are no beams beyond the fan's edges.
+// data[beam][bin] ← Σ_m kernel[m] · data[beam][bin − m] for beams [first, end); energy past
+// the last bin is lost.
+void convolveRange(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel, int first = 0,
+                   int end = -1);
+// out[beam][bin] ← Σ_m kernel[|m|] · in[beam + m][bin] for beams [first, end); there are no
+// beams beyond the fan's edges.
+void convolveBeams(const std::vector<float>& in, std::vector<float>& out, int beams, int bins,
+                   const std::vector<double>& kernel, int first, int end);
 void convolveBeams(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel);
 
 class EchoModel {
@@ -48,7 +54,10 @@ public:
 
     // Applies every stage that is on. `speckle` (one factor per cell, from the
     // binner) is used when config.speckle is on; `ping` seeds the per-ping noise.
-    void apply(std::vector<float>& data, const std::vector<float>* speckle, std::uint64_t ping) const;
+    // With a pool, each stage's beams are shared between its workers; every
+    // cell is computed as it would be alone, so the frame is the same.
+    void apply(std::vector<float>& data, const std::vector<float>* speckle, std::uint64_t ping,
+               parallel::WorkerPool* pool = nullptr) const;
 
     const AcousticConfig& config() const { return config_; }
     double alphaDbPerMetre() const { return alpha_; }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <system_error>
 #include <thread>
 
 #include "acoustics/absorption.hpp"
@@ -64,24 +63,52 @@ double cerqueiraAlpha(const FlsConfig& c) {
 
 ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vector<acoustics::Material>& surfaces)
     : config_(validated(config)),
+      bins_(config_.beams, {config_.minRange, config_.maxRange, config_.bins}),
       echo_(config_.acoustics, echoGeometry(config_)),
       materials_(surfaces),
       laws_(surfaceLaws(surfaces, config_.soundSpeed)),
       cerqueiraAlpha_(cerqueiraAlpha(config_)) {
     views_ = planViews(config_);
-    for (const auto& v : views_) luts_.push_back(buildBeamLut(v, config_));
     for (int b = 0; b < config_.beams; ++b)
         beamAzimuths_.push_back(
             static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
     for (int k = 0; k < config_.bins; ++k)
         binRanges_.push_back(static_cast<float>(config_.minRange + (k + 0.5) * config_.binLength()));
-    // Each worker holds a whole accumulator, cleared and merged every ping:
-    // worth it while that is small next to the taps' work. Huge frames (over
-    // 4 Mi cells, 32 MB) bin on one thread, which also bounds their memory.
-    const size_t cells = static_cast<size_t>(config_.beams) * (config_.bins + 1);
-    const size_t threads =
-        cells > (size_t{4} << 20) ? 1 : std::clamp<size_t>(std::thread::hardware_concurrency(), 1, views_.size());
-    workers_.assign(threads, BinAccumulator(config_.beams, {config_.minRange, config_.maxRange, config_.bins}));
+    splitBeams();
+}
+
+void ForwardLookingSonar::splitBeams() {
+    std::vector<std::vector<PixelTap>> luts;
+    std::vector<size_t> perBeam(static_cast<size_t>(config_.beams), 0);
+    size_t total = 0;
+    for (const auto& v : views_) {
+        luts.push_back(buildBeamLut(v, config_));
+        for (const PixelTap& t : luts.back()) ++perBeam[t.beam];
+        total += luts.back().size();
+    }
+    // A share needs enough taps to be worth a thread's wake-up (tens of µs).
+    constexpr size_t kMinTapsPerShare = 20000;
+    const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    const size_t n = std::clamp<size_t>(total / kMinTapsPerShare, 1, std::min<size_t>(cores, config_.beams));
+    // Contiguous beams, cut where the running count of taps passes each share's part.
+    shares_.assign(n, Share{});
+    size_t seen = 0, share = 0;
+    for (int b = 0; b < config_.beams; ++b) {
+        if (share + 1 < n && seen >= total * (share + 1) / n) {
+            shares_[share].endBeam = b;
+            shares_[++share].firstBeam = b;
+        }
+        seen += perBeam[static_cast<size_t>(b)];
+    }
+    shares_[share].endBeam = config_.beams;
+    std::vector<int> owner(static_cast<size_t>(config_.beams));
+    for (size_t s = 0; s < n; ++s) {
+        std::fill(owner.begin() + shares_[s].firstBeam, owner.begin() + shares_[s].endBeam, int(s));
+        shares_[s].taps.resize(views_.size());
+    }
+    for (size_t i = 0; i < luts.size(); ++i)
+        for (const PixelTap& t : luts[i]) shares_[size_t(owner[t.beam])].taps[i].push_back(t);
+    pool_ = std::make_unique<parallel::WorkerPool>(n);
 }
 
 void ForwardLookingSonar::retune(const FlsConfig& config) {
@@ -114,61 +141,49 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
 
     const bool seed = config_.acoustics.law == acoustics::EchoLaw::Cerqueira2016;
     const bool speckle = config_.acoustics.speckle && !seed;
-    if (seed && meanWorkers_.empty()) meanWorkers_.assign(workers_.size(), MeanAccumulator(config_.beams, config_.bins));
-    if (speckle && directions_.empty()) {
+    if (seed && !means_) means_.emplace(config_.beams, config_.bins);
+    if (speckle && !speckleCells_) {
         for (const auto& v : views_) directions_.push_back(pixelDirections(v));
-        speckleWorkers_.assign(workers_.size(), SpeckleAccumulator(config_.beams, config_.bins));
+        speckleCells_.emplace(config_.beams, config_.bins);
     }
     const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
     const Surfaces surfaces{materials_.empty() ? nullptr : &laws_};
-    SpeckleField field{nullptr, sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell, echo_.twoK(),
-                       config_.seed};
+    const SpeckleField field{nullptr, sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell, echo_.twoK(),
+                             config_.seed};
 
-    // Worker w bins views w, w + n, ...; worker 0 runs on this thread.
-    std::vector<BinningStats> partial(workers_.size());
-    auto work = [&](size_t w) {
-        if (seed) meanWorkers_[w].clear();
-        else workers_[w].clear();
-        if (speckle) speckleWorkers_[w].clear();
-        for (size_t i = w; i < views_.size(); i += workers_.size()) {
+    // Each share clears, fills and finishes only its own beams' cells, so all
+    // write one accumulator, and need no merging.
+    if (seed) means_->clear();
+    f.data.resize(static_cast<size_t>(config_.beams) * config_.bins);
+    if (speckle) speckle_.resize(f.data.size());
+    std::vector<BinningStats> partial(shares_.size());
+    pool_->run([&](size_t w) {
+        const Share& share = shares_[w];
+        if (!seed) bins_.clearBeams(share.firstBeam, share.endBeam);
+        if (speckle) speckleCells_->clearBeams(share.firstBeam, share.endBeam);
+        for (size_t i = 0; i < views_.size(); ++i) {
+            const std::vector<PixelTap>& taps = share.taps[i];
             if (seed) {
-                accumulateCerqueira(gbuffers[i], luts_[i], window, cerqueiraAlpha_, meanWorkers_[w], surfaces);
+                accumulateCerqueira(gbuffers[i], taps, window, cerqueiraAlpha_, *means_, surfaces);
                 continue;
             }
-            const BinningStats s = accumulate(gbuffers[i], luts_[i], workers_[w], surfaces);
+            SpeckleField view = field;
+            view.directions = speckle ? &directions_[i] : nullptr;
+            const BinningStats s = accumulate(gbuffers[i], taps.data(), taps.data() + taps.size(), bins_, surfaces,
+                                              speckle ? &view : nullptr, speckle ? &*speckleCells_ : nullptr);
             partial[w].hits += s.hits;
             partial[w].rejected += s.rejected;
-            if (speckle) {
-                SpeckleField view = field;
-                view.directions = &directions_[i];
-                accumulateSpeckle(gbuffers[i], luts_[i], window, view, speckleWorkers_[w], surfaces);
-            }
         }
-    };
-    std::vector<std::thread> threads;
-    for (size_t w = 1; w < workers_.size(); ++w) {
-        try {
-            threads.emplace_back(work, w);
-        } catch (const std::system_error&) {
-            work(w);  // no thread to be had: do its share here
-        }
-    }
-    work(0);
-    for (auto& t : threads) t.join();
+        if (!seed) bins_.finishBeams(f.data, share.firstBeam, share.endBeam);
+        if (speckle) speckleCells_->factorsBeams(speckle_, share.firstBeam, share.endBeam);
+    });
     if (seed) {
         // The seed's gain: ×2g for g in [0, 1], clipped at 1; gain_db 0 is its default g = ½.
-        for (size_t w = 1; w < meanWorkers_.size(); ++w) meanWorkers_[0].merge(meanWorkers_[w]);
-        meanWorkers_[0].finish(f.data);
+        means_->finish(f.data);
         const double gain = acoustics::dbToPowerRatio(config_.gainDb);
         for (float& v : f.data) v = static_cast<float>(std::min(1.0, v * gain));
     } else {
-        for (size_t w = 1; w < workers_.size(); ++w) workers_[0].merge(workers_[w]);
-        workers_[0].finish(f.data);
-        if (speckle) {
-            for (size_t w = 1; w < speckleWorkers_.size(); ++w) speckleWorkers_[0].merge(speckleWorkers_[w]);
-            speckleWorkers_[0].factors(speckle_);
-        }
-        echo_.apply(f.data, speckle ? &speckle_ : nullptr, pingNumber);
+        echo_.apply(f.data, speckle ? &speckle_ : nullptr, pingNumber, pool_.get());
     }
     if (stats) {
         *stats = {};

@@ -2,10 +2,13 @@
 // views into a SonarFrame. It knows nothing of GL, sockets or files.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "acoustics/echo_model.hpp"
 #include "acoustics/material.hpp"
+#include "parallel/worker_pool.hpp"
 #include "render/view_spec.hpp"
 #include "sonar/beam_lut.hpp"
 #include "sonar/fls_config.hpp"
@@ -26,29 +29,39 @@ public:
     void retune(const FlsConfig& config);
     const std::vector<render::ViewSpec>& views() const { return views_; }
 
-    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Views are
-    // binned in parallel, up to one thread per core (one for huge frames);
-    // integer sums make the frame independent of how the work was shared.
+    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Binned in
+    // parallel, one share of the beams per core; integer sums make the frame
+    // independent of how the work was shared.
     SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
                          std::uint64_t pingNumber, double timestamp, BinningStats* stats = nullptr);
 
 private:
+    // The taps of one worker: those of its beams, view by view. Beams are
+    // split between workers so that each writes cells of its own, into one
+    // accumulator, with about as many taps each.
+    struct Share {
+        int firstBeam = 0, endBeam = 0;
+        std::vector<std::vector<PixelTap>> taps;  // per view
+    };
+    void splitBeams();
+
     FlsConfig config_;
     std::vector<render::ViewSpec> views_;
-    std::vector<std::vector<PixelTap>> luts_;
+    std::vector<Share> shares_;
+    std::unique_ptr<parallel::WorkerPool> pool_;
     std::vector<float> beamAzimuths_;
     std::vector<float> binRanges_;
-    std::vector<BinAccumulator> workers_;  // one per binning thread, kept between frames
+    BinAccumulator bins_;
     acoustics::EchoModel echo_;
     std::vector<acoustics::Material> materials_;
     std::vector<acoustics::SurfaceLaw> laws_;  // for the sound speed in force
-    // Speckle only: each view pixel's direction in the sonar frame, and one
-    // accumulator per binning thread; built on the first ping that needs them.
+    // Speckle only: each view pixel's direction in the sonar frame and the
+    // cells' phasors; built on the first ping that needs them.
     std::vector<std::vector<float>> directions_;
-    std::vector<SpeckleAccumulator> speckleWorkers_;
+    std::optional<SpeckleAccumulator> speckleCells_;
     std::vector<float> speckle_;
     // The seed's formula only (acoustics::EchoLaw::Cerqueira2016).
-    std::vector<MeanAccumulator> meanWorkers_;
+    std::optional<MeanAccumulator> means_;
     double cerqueiraAlpha_ = 0.0;  // Np/m, Ainslie–McColm as the seed computed it
 };
 

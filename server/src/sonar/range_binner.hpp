@@ -31,13 +31,22 @@ struct RangeWindow {
     int bins;
 };
 
-// Beam × bin energy as fixed-point differences along range. A return that
-// spans n bins costs at most six integer additions, not n; integer sums are
-// exact and independent of their order, so frames stay byte-identical
-// however the work is ordered or split. One unit is 2^-56: per-tap energies
-// (≥ 1e-12) keep at least 5 significant digits. No term ever exceeds the
-// energy it comes from, and the largest possible total, the whole sphere of
-// 4π sr at unit reflectivity, stays 10× below the int64 limit.
+// Beam × bin energy as fixed-point second differences along range. A tap's
+// range density is piecewise linear (a box or a trapezoid), so its share of
+// each bin is a quadratic B-spline of its knots: each knot adds three terms
+// to the second differences of the bins, whatever the tap's width, and two
+// running sums in finish() give the bins. Integer sums are exact and
+// independent of their order, so frames stay byte-identical however the
+// work is ordered or split. One unit is 2^-56 of energy: per-tap energies
+// (≥ 1e-12) keep at least 5 significant digits.
+//
+// The terms of one tap are rounded so that they cancel exactly past its
+// last knot (their sum and first moment are zero): a bin beyond a return is
+// exactly 0, not a rounding residue. The differences are summed modulo 2^64
+// (the knots' terms may be far larger than the energy they carry, and cancel);
+// the bins themselves, at most the whole sphere's 4π sr at unit reflectivity,
+// stay far below 2^63. Storage is bin-major: neighbouring taps of a pixel row
+// are neighbouring beams at about the same range, and share cache lines.
 class BinAccumulator {
 public:
     BinAccumulator(int beams, const RangeWindow& window);
@@ -45,79 +54,68 @@ public:
     // Adds `energy` spread uniformly over [lo, hi] m to one beam; what falls
     // outside the window is dropped.
     void add(int beam, double lo, double hi, double energy);
-    // Same, in bin units from min_range: the hot path, inlined into the binner.
-    [[gnu::always_inline]] void addBinUnits(int beam, float x0, float x1, float energy) {
-        const int bins = window_.bins;
-        if (!(x1 >= 0.0f) || !(x0 < bins)) return;  // also refuses NaN
-        std::int64_t* d = diff_.data() + static_cast<size_t>(beam) * (bins + 1);
-        const float width = x1 - x0;
-        if (width < 1e-6f) {
-            const int k = std::max(0, static_cast<int>(x0));
-            d[k] += units(energy);
-            d[k + 1] -= units(energy);
-            return;
-        }
-        // Clamped before the casts, which are undefined out of int range.
-        const int first = static_cast<int>(std::max(x0, 0.0f));
-        const int last = static_cast<int>(std::min(x1, bins - 0.5f));
-        // Every term is `energy` times a fraction of the interval, so none
-        // exceeds `energy`, however narrow the interval.
-        const float share = energy / width;  // per bin unit; times a fraction ≤ width, or alone when width > 1
-        if (first == last) {
-            const std::int64_t e = units(share * (std::min(x1, first + 1.0f) - std::max(x0, float(first))));
-            d[first] += e;
-            d[first + 1] -= e;
-            return;
-        }
-        // The first and last bins are partly covered, every bin between fully.
-        const std::int64_t eFirst = units(share * (first + 1.0f - std::max(x0, float(first))));
-        const std::int64_t eLast = units(share * (std::min(x1, last + 1.0f) - last));
-        d[first] += eFirst;
-        d[first + 1] -= eFirst;
-        d[last] += eLast;
-        d[last + 1] -= eLast;
-        if (last > first + 1) {
-            const std::int64_t eFull = units(share);
-            d[first + 1] += eFull;
-            d[last] -= eFull;
-        }
-    }
-
+    // Same, in bin units from min_range.
+    void addBinUnits(int beam, float x0, float x1, float energy);
     // Adds `energy` with a trapezoidal density over [x0, x1] bin units, ramped
-    // up over its first `ramp` units and down over its last (ramp ≤ half the width).
-    [[gnu::always_inline]] void addTrapezoidUnits(int beam, float x0f, float x1f, float rampf, float energy) {
-        // Within one bin the shape does not matter; ramps under 2 % of a bin,
-        // or a thousandth of the width, move less than that: a box then.
-        if (rampf < 0.02f || rampf < 1e-3f * (x1f - x0f) || std::floor(x0f) == std::floor(x1f))
-            return addBinUnits(beam, x0f, x1f, energy);
-        const int bins = window_.bins;
-        if (!(x1f >= 0.0f) || !(x0f < bins)) return;
-        // Offsets from the first bin's start, exact in float (x0 − floor(x0) is),
-        // so that the ramps' shares, differences of squares, do not cancel.
-        const float base = std::floor(x0f);
-        const float w = x1f - x0f, u0 = x0f - base, u1 = u0 + w;
-        const float flat = w - rampf;  // a: the density is energy / a on the plateau
-        if (flat - rampf > 0.0f) addBinUnits(beam, x0f + rampf, x1f - rampf, energy * (flat - rampf) / flat);
-        std::int64_t* d = diff_.data() + static_cast<size_t>(beam) * (bins + 1);
-        const float k2 = energy / (2.0f * flat * rampf);  // the ramp holds k2 · (distance from its foot)² up to there
-        const int first = static_cast<int>(base);
-        const auto add = [&](int j, float lo, float hi) {  // bin first + j; distances from the ramp's foot
-            const int k = first + j;
-            if (k < 0 || k >= bins || !(hi > lo)) return;
-            const std::int64_t u = units(k2 * (hi - lo) * (hi + lo));
-            d[k] += u;
-            d[k + 1] -= u;
-        };
-        const float upEnd = u0 + rampf, downStart = u1 - rampf;
-        for (int j = 0; j <= static_cast<int>(upEnd); ++j)
-            add(j, std::max(float(j), u0) - u0, std::min(j + 1.0f, upEnd) - u0);
-        for (int j = static_cast<int>(downStart); j <= static_cast<int>(u1); ++j)
-            add(j, u1 - std::min(j + 1.0f, u1), u1 - std::max(float(j), downStart));
+    // up over its first `ramp` units and down over its last (ramp ≤ half the
+    // width). Inline: the binner's hot path, with no branch that the data
+    // decides but for the rare taps at the window's ends.
+    [[gnu::always_inline]] void addTrapezoidUnits(int beam, float x0, float x1, float ramp, float energy) {
+        const float w = x1 - x0;
+        if (!(x0 >= 0.0f) || !(x1 < float(window_.bins))) return addTrapezoidAtEdge(beam, x0, x1, ramp, energy);
+        // A ramp under a thousandth of the width moves less than that: a box
+        // then. A ramp is at most half the width, which rounding can break.
+        if (!(ramp >= 1e-3f * w)) return addBinUnits(beam, x0, x1, energy);
+        const double r = std::min(ramp, 0.5f * w), width = w;
+        // Knots as offsets from the first one's bin, exact in double, so that
+        // the ramps' terms, which cancel, do not lose the plateau.
+        const int base = static_cast<int>(x0);
+        const double u0 = double(x0) - base;
+        // The density rises at slope s to the plateau energy / (w − r). A
+        // point (w = 0: s is not finite) or a huge energy density has no such terms.
+        const double s = double(energy) / ((width - r) * r) * kUnitsPerEnergy;
+        if (!(s < kMaxSlopeUnits)) return addTrapezoidAtEdge(beam, x0, x1, ramp, energy);
+        const std::int64_t slope = static_cast<std::int64_t>(s + 0.5);
+        // Locals: a store through a uint64_t* may alias the size_t members.
+        const size_t stride = stride_;
+        std::uint64_t* d = diff_.data() + static_cast<size_t>(base) * stride + beam;
+        const double knots[4] = {u0, u0 + r, u0 + width - r, u0 + width};
+        // Σ term · index over the tap, modulo 2^64, which must come to 0: per
+        // knot, ±(slope · (j + 1) + t2 − t0).
+        std::int64_t knotSum = 0, ends = 0;
+        std::uint64_t* last1 = nullptr;
+        std::uint64_t* last2 = nullptr;
+        for (int i = 0; i < 4; ++i) {
+            const std::int64_t sign = i == 0 || i == 3 ? 1 : -1;
+            const int j = static_cast<int>(knots[i]);
+            const double f = knots[i] - j, g = 1.0 - f;
+            // A ramp starting at j + f covers (1 − f)²/2 of bin j, then 1 − f + ½ + m of bin j + 1 + m.
+            const std::int64_t t0 = static_cast<std::int64_t>(s * 0.5 * g * g + 0.5);
+            const std::int64_t t2 = static_cast<std::int64_t>(s * 0.5 * f * f + 0.5);
+            const std::int64_t t1 = slope - t0 - t2;
+            std::uint64_t* p = d + static_cast<size_t>(j) * stride;
+            p[0] += std::uint64_t(sign * t0);
+            p[stride] += std::uint64_t(sign * t1);
+            p[2 * stride] += std::uint64_t(sign * t2);
+            knotSum += sign * (j + 1);
+            ends += sign * (t2 - t0);
+            last1 = p + stride;
+            last2 = p + 2 * stride;
+        }
+        const std::uint64_t moment = std::uint64_t(slope) * std::uint64_t(knotSum) + std::uint64_t(ends);
+        // Rounding left the moment a few units off zero: the last knot's two
+        // outer terms take it, which keeps their sum.
+        *last2 -= moment;
+        *last1 += moment;
     }
 
     // Writes beams × bins (beam-major) energies to `out`.
     void finish(std::vector<float>& out) const;
+    // The same for beams [first, end) of an `out` already beams × bins long,
+    // so that workers that own those beams can each finish theirs.
+    void finishBeams(std::vector<float>& out, int first, int end) const;
     void clear();
+    void clearBeams(int first, int end);
     // Adds another accumulator of the same shape (exact, like every sum here).
     void merge(const BinAccumulator& other);
 
@@ -125,14 +123,28 @@ public:
 
 private:
     static constexpr double kUnitsPerEnergy = 72057594037927936.0;  // 2^56
+    // A knot's terms must fit an int64 before they are summed modulo 2^64.
+    static constexpr double kMaxSlopeUnits = 0x1p62;
     // Energies are never negative, so adding ½ and truncating rounds them.
-    static std::int64_t units(float energy) {
-        return static_cast<std::int64_t>(static_cast<double>(energy) * kUnitsPerEnergy + 0.5);
+    static std::int64_t units(double energy) { return static_cast<std::int64_t>(energy * kUnitsPerEnergy + 0.5); }
+    std::uint64_t* cell(int bin, int beam) { return diff_.data() + static_cast<size_t>(bin) * stride_ + beam; }
+    // One bin's energy as three second-difference terms.
+    void addToBin(int beam, int bin, std::int64_t u) {
+        std::uint64_t* p = cell(bin, beam);
+        p[0] += std::uint64_t(u);
+        p[stride_] -= 2 * std::uint64_t(u);
+        p[2 * stride_] += std::uint64_t(u);
     }
+    // The rare taps: those that cross the window's ends, and those whose
+    // knots' terms would not fit: points and narrow ramps are boxes, the
+    // others take the trapezoid's exact share of each bin, bin by bin.
+    void addTrapezoidAtEdge(int beam, float x0, float x1, float ramp, float energy);
+    void addTrapezoidByBins(int beam, double x0, double x1, double ramp, double energy);
 
     RangeWindow window_;
     int beams_;
-    std::vector<std::int64_t> diff_;  // beams × (bins + 1)
+    size_t stride_;                   // beams: one bin's row
+    std::vector<std::uint64_t> diff_;  // (bins + 3) × beams
 };
 
 // Per beam × bin: the coherent sum of the scatterers' complex amplitudes
@@ -142,17 +154,29 @@ private:
 class SpeckleAccumulator {
 public:
     SpeckleAccumulator(int beams, int bins);
-    void add(int beam, int bin, double amplitude, double phase, double energy);
+    void add(int beam, int bin, double re, double im, double energy) {
+        Cell& c = cells_[static_cast<size_t>(bin) * beams_ + beam];
+        c.re += rounded(re * kUnitsPerAmplitude);
+        c.im += rounded(im * kUnitsPerAmplitude);
+        c.energy += static_cast<std::int64_t>(energy * kUnitsPerEnergy + 0.5);
+    }
     // Writes each cell's factor to `out` (beam-major); 1 where nothing was summed.
     void factors(std::vector<float>& out) const;
+    // The same for beams [first, end) of an `out` already beams × bins long.
+    void factorsBeams(std::vector<float>& out, int first, int end) const;
     void clear();
+    void clearBeams(int first, int end);
     void merge(const SpeckleAccumulator& other);
 
 private:
     static constexpr double kUnitsPerAmplitude = 4294967296.0;       // 2^32; |√E g| < 64
     static constexpr double kUnitsPerEnergy = 72057594037927936.0;   // 2^56, as BinAccumulator
-    int bins_;
-    std::vector<std::int64_t> re_, im_, energy_;
+    static std::int64_t rounded(double x) { return static_cast<std::int64_t>(x + (x >= 0.0 ? 0.5 : -0.5)); }
+    struct Cell {
+        std::int64_t re = 0, im = 0, energy = 0;
+    };
+    int beams_, bins_;
+    std::vector<Cell> cells_;  // bin-major, as BinAccumulator's
 };
 
 // What speckle needs of a ping: where each pixel looks (unit vectors in the
@@ -211,14 +235,15 @@ private:
     std::vector<std::int64_t> sum_, count_;
 };
 
-// Adds `gbuffer`'s energy, as seen through `taps`, to `bins`.
+// Adds `gbuffer`'s energy, as seen through taps [first, last) of `taps`, to
+// `bins`; with `speckle`, each tap's scatterer to the cell of its centre range too.
 BinningStats accumulate(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, BinAccumulator& bins,
                         const Surfaces& surfaces = {});
+BinningStats accumulate(const render::GBuffer& gbuffer, const PixelTap* first, const PixelTap* last,
+                        BinAccumulator& bins, const Surfaces& surfaces, const SpeckleField* field,
+                        SpeckleAccumulator* speckle);
 // Adds each tap's sigmoid of the seed's intensity (α in Np/m) to the cell of its centre range.
 void accumulateCerqueira(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, const RangeWindow& window,
                          double alphaNepersPerMetre, MeanAccumulator& means, const Surfaces& surfaces = {});
-// Adds each tap's scatterer to the cell of its centre range.
-void accumulateSpeckle(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, const RangeWindow& window,
-                       const SpeckleField& field, SpeckleAccumulator& speckle, const Surfaces& surfaces = {});
 
 }  // namespace sonarsim::sonar
