@@ -10,8 +10,12 @@
 #               DEMO=demo_oculus for the manifold through an Oculus M750d,
 #               DEMO=demo_sss for a side-scan pass along it
 #   make test   build, then run every C++ (ctest) and Python (pytest) test
-#   make bench  build, then time the demo frame and the TCP path; results
-#               in reports/bench/
+#   make bench  build, then time the FLS frame stage by stage (demo, every
+#               acoustic term, rough seabed, terrain, Oculus fan), the TCP
+#               path, the Ping360 and the Oculus heads: reports/bench/
+#   make bench-compare  the same FLS workloads and the Oculus head, built
+#               at BASE (default 2d1c41c) and here, back to back on this
+#               machine: reports/bench/compare.md
 #   make report build, then measure error against run time against the
 #               ray-traced reference: reports/accuracy.md and its figures
 #   make reliability  build, then shutdown, churn, 32 subscribers, a pose
@@ -27,7 +31,7 @@ OUT     ?= out
 JOBS    ?= $(shell nproc)
 PREFIX  ?= /usr/local
 
-.PHONY: all deps apt-deps build install run test bench report reliability fuzz clean
+.PHONY: all deps apt-deps build install run test bench bench-compare report reliability fuzz clean
 
 all: build
 
@@ -84,6 +88,11 @@ bench: build
 	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench
 	$(BUILD)/sonarsim-bench-tcp --pings 200 --out reports/bench
 	$(VENV)/bin/python server/bench/bench_ping360.py --daemon $(BUILD)/sonarsimd --out reports/bench
+	$(VENV)/bin/python server/bench/bench_oculus.py --daemon $(BUILD)/sonarsimd --out reports/bench
+
+BASE ?= 2d1c41c
+bench-compare: build
+	$(VENV)/bin/python server/bench/compare.py --base $(BASE) --out reports/bench
 
 report: build
 	$(VENV)/bin/pip install -q -e 'clients/python[report]'
@@ -105,4 +114,5 @@ fuzz: deps
 	$(VENV)/bin/python tests/fuzz/run_fuzzers.py --build $(FUZZ_BUILD) --seconds $(FUZZ_SECONDS) --out reports
 
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD) $(OUT)
+	rm -rf $(BUILD) $(FUZZ_BUILD) $(OUT) build-base
+	-git worktree prune

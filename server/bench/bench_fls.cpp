@@ -1,13 +1,21 @@
-// make bench: times the demo FLS frame stage by stage and writes the results
+// make bench: times the FLS pipeline stage by stage and writes the results
 // (JSON and a markdown table) naming the machine and the GL renderer.
 //
-// Two scenes: the demo world, and the demo sonar over a 57,800-triangle
-// rough seabed mesh, the size of the scene Stonefish was timed on. Then error
+// Scenes: the demo world, at the accuracy defaults and with every term of
+// the acoustic model on; the demo sonar over a 57,800-triangle rough seabed
+// mesh, the size of the scene Stonefish was timed on; the 540,800-triangle
+// terrain of `make report`; and an Oculus M750d's low-frequency fan, 512
+// beams × 1000 rows to 30 m, with its preset's terms, speckle and a noise
+// floor, against the 25 pings a second the real head gives there. Then error
 // against run time: the demo sonar over a flat seabed, whose returns are
 // known in closed form, rendered at 1/4 to 2× the automatic resolution.
 // Last, one Ping360 ping (a single beam, as the daemon renders it for an
 // emulated head, then quantised and encoded as device_data) over two full
 // sweeps of the MSIS demo scene.
+//
+// It uses only the pipeline's public calls that have not changed since
+// 2d1c41c, so that server/bench/compare.py can build this same file against
+// an older commit and time both on one machine.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -111,6 +119,66 @@ fs::path writeRoughSeabedWorld(const fs::path& dir) {
     return dir / "world.sdf";
 }
 
+// The terrain of `make report` (tests/reference/accuracy.py, terrain_obj and
+// MESH_CONFIG): a 521 × 521 heightfield 80 m square, 540,800 triangles, 8 m
+// below a sonar pitched 30° down; vertices and faces in the same order.
+fs::path writeTerrainConfig(const fs::path& dir) {
+    fs::create_directories(dir);
+    constexpr int n = 521;
+    constexpr double size = 80.0;
+    std::ofstream obj(dir / "terrain.obj");
+    obj << "# sonarsim accuracy terrain\n";
+    char line[96];
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const double x = -size / 2 + i * size / (n - 1) + size / 2 - 5, y = -size / 2 + j * size / (n - 1);
+            const double z = 0.6 * std::sin(0.35 * x) * std::cos(0.27 * y) + 0.25 * std::sin(1.3 * x + 0.7 * y) +
+                             0.08 * std::cos(3.1 * x - 2.3 * y);
+            std::snprintf(line, sizeof line, "v %.5f %.5f %.5f\n", x, y, z);
+            obj << line;
+        }
+    const auto index = [](int i, int j) { return i * n + j + 1; };
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i + 1 < n; ++i)
+            for (int j = 0; j + 1 < n; ++j) {
+                const int a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+                obj << "f " << a << ' ' << (pass == 0 ? b : c) << ' ' << (pass == 0 ? c : d) << '\n';
+            }
+    std::ofstream(dir / "world.sdf")
+        << "<?xml version=\"1.0\"?>\n<sdf version=\"1.9\" xmlns:sonarsim=\"urn:sonarsim:sdf\"><world name=\"mesh\">"
+           "<model name=\"terrain\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry><mesh>"
+           "<uri>terrain.obj</uri></mesh></geometry><sonarsim:reflectivity>0.3</sonarsim:reflectivity>"
+           "</visual></link></model></world></sdf>\n";
+    std::ofstream(dir / "sonar.yaml")
+        << "scene: world.sdf\nvehicle_pose: {xyz: [0, 0, 8]}\nsonars:\n"
+           "  - {name: s, mount: {xyz: [0, 0, 0], rpy_deg: [0, 30, 0]}, fov_deg: 90, aperture_deg: 20, beams: 128,\n"
+           "     bins: 300, min_range: 1, max_range: 40, sound_speed: 1500}\n";
+    return dir / "sonar.yaml";
+}
+
+// Every term of the acoustic model on, as the terms table's last row.
+void everyTermOn(acoustics::AcousticConfig& a) {
+    a.absorption = a.beamPattern = a.speckle = true;
+    a.pulseLength = 200e-6;
+    a.noiseFloorDb = -90.0;
+    a.gainNoiseDb = 1.0;
+}
+
+// The fan an emulated Oculus M750d renders for a low-frequency fire to 30 m
+// with 512 beams (heads/oculus: 5 mm rows, at most 1000), with speckle and a
+// noise floor on top of its preset's terms.
+sonar::FlsConfig oculusFan() {
+    sonar::FlsConfig fan = sonar::presetFls("oculus_m750d_lf");
+    fan.beams = 512;
+    fan.minRange = 0.0;
+    fan.maxRange = 30.0;
+    fan.bins = 1000;
+    fan.acoustics.speckle = true;
+    fan.acoustics.noiseFloorDb = -90.0;
+    return fan;
+}
+constexpr double kOculusPromisedHz = 25.0;  // min(40 Hz, c / 2R) at 30 m
+
 struct Result {
     std::string name;
     size_t triangles;
@@ -134,9 +202,12 @@ std::vector<daemon::StageTimings> timePings(daemon::FlsPipeline& pipeline, const
 }
 
 Result timeScene(const std::string& name, const fs::path& scenePath, const daemon::RunConfig& rc,
-                 gl::HeadlessContext& context, int frames, int warmup) {
+                 gl::HeadlessContext& context, int frames, int warmup,
+                 const std::function<void(sonar::FlsConfig&)>& change = {}) {
     const scene::Scene world = scene::loadSdfWorld(scenePath, scene::ResourceResolver(rc.resourcePaths));
-    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, rc.sonars[0].fls);
+    sonar::FlsConfig config = rc.sonars[0].fls;
+    if (change) change(config);
+    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, config);
     std::vector<double> samples[4];
     for (const auto& t : timePings(pipeline, rc, frames, warmup)) {
         samples[0].push_back(t.renderMs);
@@ -365,12 +436,7 @@ std::vector<TermCost> timeAcousticTerms(const daemon::RunConfig& rc, gl::Headles
         {"+ speckle", [](AcousticConfig& a) { a.speckle = true; }},
         {"+ noise floor -90 dB", [](AcousticConfig& a) { a.noiseFloorDb = -90.0; }},
         {"+ gain noise 1 dB", [](AcousticConfig& a) { a.gainNoiseDb = 1.0; }},
-        {"every term on", [](AcousticConfig& a) {
-             a.absorption = a.beamPattern = a.speckle = true;
-             a.pulseLength = 200e-6;
-             a.noiseFloorDb = -90.0;
-             a.gainNoiseDb = 1.0;
-         }},
+        {"every term on", everyTermOn},
     };
     const scene::Scene world = scene::loadSdfWorld(rc.scene, scene::ResourceResolver(rc.resourcePaths));
     std::vector<TermCost> out;
@@ -411,10 +477,23 @@ int main(int argc, char** argv) {
         daemon::validate(rc);
         auto context = gl::createContext(gl::parseBackend(glName));
         const fs::path roughDir = fs::temp_directory_path() / "sonarsim-bench-rough-seabed";
+        const fs::path terrainDir = fs::temp_directory_path() / "sonarsim-bench-terrain";
+        daemon::RunConfig terrain;
+        terrain.shaderDir = rc.shaderDir;
+        daemon::loadConfigFile(writeTerrainConfig(terrainDir), terrain);
+        daemon::validate(terrain);
+        daemon::RunConfig oculus = rc;
+        oculus.sonars[0].fls = oculusFan();
         const std::vector<Result> results{
             timeScene("demo", rc.scene, rc, *context, frames, warmup),
-            timeScene("rough seabed, 57.8k triangles", writeRoughSeabedWorld(roughDir), rc, *context, frames, warmup)};
+            timeScene("demo, every acoustic term on", rc.scene, rc, *context, frames, warmup,
+                      [](sonar::FlsConfig& c) { everyTermOn(c.acoustics); }),
+            timeScene("rough seabed, 57.8k triangles", writeRoughSeabedWorld(roughDir), rc, *context, frames, warmup),
+            timeScene("terrain of make report", terrain.scene, terrain, *context, frames / 2, warmup),
+            timeScene("Oculus M750d LF fan, 512 beams × 1000 rows to 30 m, preset + speckle + noise floor", rc.scene,
+                      oculus, *context, frames / 2, warmup)};
         fs::remove_all(roughDir);
+        fs::remove_all(terrainDir);
         const std::vector<Accuracy> sweep = accuracySweep(rc, *context, std::max(20, frames / 4));
         const std::vector<TermCost> terms = timeAcousticTerms(rc, *context, std::max(50, frames / 2), warmup);
         const fs::path msisScene = daemon::defaultSceneDir() / "demo_msis" / "world.sdf";
@@ -457,6 +536,10 @@ int main(int argc, char** argv) {
                 md << row;
             }
             j["scenes"].push_back({{"name", r.name}, {"triangles", r.triangles}, {"views", r.views}, {"stages", stages}});
+            if (r.name.rfind("Oculus", 0) == 0)
+                md << "\nAt " << std::lround(1000.0 / r.stages[3].median) << " pings a second (median) it "
+                   << (1000.0 / r.stages[3].median >= kOculusPromisedHz ? "keeps" : "falls short of") << " the "
+                   << kOculusPromisedHz << " the real head gives at 30 m, min(40 Hz, c / 2R).\n";
         }
         md << "\n## Error against run time (flat seabed 5 m below, sonar 20° down)\n\n"
            << "First-return error: mean |centre of the first bin with energy − exact first return| over all "

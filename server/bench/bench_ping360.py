@@ -10,27 +10,19 @@ GL renderer.
 
 import argparse
 import json
-import platform
 import re
 import statistics
-import subprocess
 import tempfile
 import time
 from pathlib import Path
 
+from bench_common import cpu_model, running_daemon
 from brping import Ping360
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES, RANGE, SOUND_SPEED, BAUD = 1200, 10.0, 1500.0, 115200
 SAMPLE_PERIOD = round(2 * RANGE / (SAMPLES * SOUND_SPEED * 25e-9))
 MOTOR_PER_GRADIAN = 2.4 / 400  # s, ping-viewer's 400 gradians in 2.4 s (device-protocols.md §1.3)
-
-
-def cpu_model():
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor() or "unknown"
 
 
 def run(daemon, timing, pings, workdir):
@@ -42,13 +34,7 @@ vehicle_pose: {{xyz: [0.5, 1.0, 2.7], rpy_deg: [0, 0, 0]}}
 listen: tcp://127.0.0.1:0
 heads: [{{name: ping360, mount: {{xyz: [0, 0, 0.3]}}, listen: "pty://{link}", timing: {timing}, baud: {BAUD}}}]
 """)
-    proc = subprocess.Popen([daemon, "--config", cfg], stdout=subprocess.PIPE, text=True)
-    try:
-        renderer = ""
-        for line in proc.stdout:
-            renderer = line.split(":", 1)[1].strip() if line.startswith("GL_RENDERER") else renderer
-            if "(Ping360) on" in line:
-                break
+    with running_daemon(daemon, cfg, "(Ping360) on") as renderer:
         p = Ping360()
         p.connect_serial(str(link), BAUD)
         assert p.initialize()
@@ -64,9 +50,6 @@ heads: [{{name: ping360, mount: {{xyz: [0, 0, 0.3]}}, listen: "pty://{link}", ti
             assert m is not None and len(m.data) == SAMPLES
         p.iodev.close()
         return renderer, times
-    finally:
-        proc.terminate()
-        proc.wait(timeout=10)
 
 
 def summary(times):

@@ -271,14 +271,7 @@ TEST(Materials, SurfaceLawsAreLambertOrImpedanceAndNameBadFields) {
     for (const auto& m : builtinMaterials()) EXPECT_EQ(error(m), "") << m.name;
 }
 
-// The inlined transcendental functions against libm, over their whole domain.
-TEST(FastMath, NegLogMatchesLibmToItsBound) {
-    for (double u = 1.0; u > 1e-300; u *= 0.9137)
-        EXPECT_NEAR(negLog(u), -std::log(u), 1e-13 * std::max(1.0, -std::log(u))) << u;
-    EXPECT_EQ(negLog(1.0), 0.0);
-    EXPECT_NEAR(negLog(0x1.0p-53), 53 * std::log(2.0), 1e-12);  // uniformOf's smallest value
-}
-
+// The inlined sin and cos against libm.
 TEST(FastMath, SinCosOfTurnsMatchesLibmInEveryQuadrant) {
     for (double t = -3.0; t <= 3.0; t += 0.001) {
         const SinCos sc = sinCosTurns(t);

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 
 #include "test_support.hpp"
 
@@ -252,6 +253,28 @@ TEST(FlsRender, TheSameSceneAndPoseGiveByteIdenticalFrames) {
     const auto b = renderWorld(world(kSeabed), demoFls(), sonarAt(5, 20));
     ASSERT_EQ(a.frame.data.size(), b.frame.data.size());
     EXPECT_EQ(0, std::memcmp(a.frame.data.data(), b.frame.data.data(), a.frame.data.size() * sizeof(float)));
+}
+
+TEST(FlsRender, FramesAreByteIdenticalWhateverTheNumberOfBinningThreads) {
+    // Every term on (speckle and noise draw per tap and per cell), over a seabed and a post:
+    // 1, 2, 3 and 7 workers, each owning other beams, give the same bytes.
+    sonar::FlsConfig c = demoFls();
+    auto& a = c.acoustics;
+    a.beamPattern = a.speckle = true;
+    a.pulseLength = 200e-6;
+    a.noiseFloorDb = -90.0;
+    a.gainNoiseDb = 1.0;
+    const auto r = renderWorld(world(kSeabed + model("post", "12 -2 0 0 0 0", "<cylinder><radius>0.3</radius><length>4</length></cylinder>", 0.9)),
+                               c, sonarAt(5, 20));
+    std::vector<float> first;
+    for (std::size_t threads : {1u, 2u, 3u, 7u}) {
+        sonar::ForwardLookingSonar sonar(c, r.surfaces, threads);
+        const auto f = sonar.makeFrame(r.gbuffers, sonarAt(5, 20), 3, 0.0);
+        if (first.empty()) first = f.data;
+        ASSERT_EQ(f.data.size(), first.size());
+        EXPECT_EQ(0, std::memcmp(f.data.data(), first.data(), first.size() * sizeof(float))) << threads << " threads";
+    }
+    EXPECT_GT(std::accumulate(first.begin(), first.end(), 0.0), 0.0);
 }
 
 TEST(FlsRender, FrameCarriesItsGeometryAndMetadata) {

@@ -6,7 +6,6 @@
 
 #include "acoustics/beam_pattern.hpp"
 #include "acoustics/decibels.hpp"
-#include "acoustics/fast_math.hpp"
 #include "acoustics/speckle.hpp"
 
 namespace sonarsim::acoustics {
@@ -150,7 +149,7 @@ void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckl
                 // Noise enters at the receiver, before the TVG, which then lifts it with range.
                 for (int k = 0; k < bins; ++k) {
                     const std::uint64_t i = static_cast<std::uint64_t>(b) * bins + k;
-                    const double n = negLog(uniformOf(key + i * kSplitmixGamma)) * noise_;  // exponential: Rayleigh amplitude
+                    const double n = -std::log(uniformOf(key + i * kSplitmixGamma)) * noise_;  // exponential: Rayleigh amplitude
                     d[k] = static_cast<float>((d[k] * propagation_[size_t(k)] + n) * gain_[size_t(k)]);
                 }
             } else if (!combined_.empty()) {

@@ -1,42 +1,20 @@
-// The two transcendental functions the per-tap and per-cell noise needs,
-// written out so that they inline into the binner's loop. libm's log and
-// sincos are calls the compiler cannot inline or vectorise, and they were
-// most of the speckle and noise-floor time (reports/bench/fls.md).
+// sin and cos of a phase given in turns, inlined into the binner's loop for
+// speckle. A path's phase 2kr is thousands of turns (14,000 at 700 kHz and
+// 30 m); reducing it in turns keeps the fraction exact, where sin(2π t) in
+// radians has already lost that much of its precision, and one polynomial
+// pair costs about half of libm's sin and cos (30 against 50–65 ns on a
+// 2 GHz AMD EPYC).
 //
-// Both are plain double arithmetic: the same inputs give the same bits on
-// every x86-64 machine, as the frames' determinism needs (no FMA contraction:
-// the build targets the x86-64 baseline, which has none). Error bounds are
-// tested against libm in tests/cpp/test_acoustics.cpp.
+// Plain double arithmetic: the same inputs give the same bits on every x86-64
+// machine, whatever its libm, as the frames' determinism needs (no FMA
+// contraction: the build targets the x86-64 baseline, which has none). The
+// error bound is tested against libm in tests/cpp/test_acoustics.cpp.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 
 namespace sonarsim::acoustics {
-
-// −ln u for u in (0, 1], to a relative error below 1e-13. u = m · 2^e with m
-// in [√½, √2); ln m = 2 atanh z with z = (m − 1) / (m + 1), |z| < 0.172, whose
-// odd series to z^15 leaves under 3e-14 (Abramowitz & Stegun 4.1.28).
-inline double negLog(double u) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &u, sizeof bits);
-    int e = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
-    bits = (bits & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull;  // m in [1, 2)
-    double m;
-    std::memcpy(&m, &bits, sizeof m);
-    if (m > 1.4142135623730951) {
-        m *= 0.5;
-        ++e;
-    }
-    const double z = (m - 1.0) / (m + 1.0), y = z * z;
-    // Σ y^k / (2k + 1), k = 0 … 7, by Estrin's scheme: a short dependency
-    // chain, where Horner's would keep the binner waiting on it.
-    const double y2 = y * y, y4 = y2 * y2;
-    const double series = ((1.0 + y * (1.0 / 3)) + y2 * (1.0 / 5 + y * (1.0 / 7))) +
-                          y4 * ((1.0 / 9 + y * (1.0 / 11)) + y2 * (1.0 / 13 + y * (1.0 / 15)));
-    constexpr double kLn2 = 0.6931471805599453;
-    return -(e * kLn2 + 2.0 * z * series);
-}
 
 struct SinCos {
     double sin, cos;
@@ -50,7 +28,8 @@ struct SinCos {
 inline SinCos sinCosTurns(double t) {
     const double q = static_cast<double>(static_cast<std::int64_t>(t * 4.0 + (t >= 0.0 ? 0.5 : -0.5)));
     const double x = (t - 0.25 * q) * 6.283185307179586;
-    // Taylor series in y = x², by Estrin's scheme (see negLog).
+    // Taylor series in y = x², by Estrin's scheme: a short dependency chain,
+    // where Horner's would keep the binner waiting on it.
     const double y = x * x, y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
     const double s = x * (((1.0 - y * (1.0 / 6)) + y2 * (1.0 / 120 - y * (1.0 / 5040))) +
                           y4 * ((1.0 / 362880 - y * (1.0 / 39916800)) + y2 * (1.0 / 6227020800 - y * (1.0 / 1307674368000))) +

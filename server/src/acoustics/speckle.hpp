@@ -54,7 +54,7 @@ struct ScattererDraw {
 };
 inline ScattererDraw drawScatterer(std::uint64_t seed, std::int64_t ix, std::int64_t iy, std::int64_t iz) {
     const std::uint64_t key = cellKey(seed, ix, iy, iz);
-    return {negLog(uniformOf(key)), uniformOf(key ^ 0xD1B54A32D192ED03ull)};
+    return {-std::log(uniformOf(key)), uniformOf(key ^ 0xD1B54A32D192ED03ull)};
 }
 Scatterer scatterer(std::uint64_t seed, std::int64_t ix, std::int64_t iy, std::int64_t iz);
 

@@ -61,7 +61,8 @@ double cerqueiraAlpha(const FlsConfig& c) {
 }
 }  // namespace
 
-ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vector<acoustics::Material>& surfaces)
+ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vector<acoustics::Material>& surfaces,
+                                         std::size_t threads)
     : config_(validated(config)),
       bins_(config_.beams, {config_.minRange, config_.maxRange, config_.bins}),
       echo_(config_.acoustics, echoGeometry(config_)),
@@ -74,10 +75,10 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vec
             static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
     for (int k = 0; k < config_.bins; ++k)
         binRanges_.push_back(static_cast<float>(config_.minRange + (k + 0.5) * config_.binLength()));
-    splitBeams();
+    splitBeams(threads);
 }
 
-void ForwardLookingSonar::splitBeams() {
+void ForwardLookingSonar::splitBeams(std::size_t threads) {
     std::vector<std::vector<PixelTap>> luts;
     std::vector<size_t> perBeam(static_cast<size_t>(config_.beams), 0);
     size_t total = 0;
@@ -88,7 +89,7 @@ void ForwardLookingSonar::splitBeams() {
     }
     // A share needs enough taps to be worth a thread's wake-up (tens of µs).
     constexpr size_t kMinTapsPerShare = 20000;
-    const size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    const size_t cores = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
     const size_t n = std::clamp<size_t>(total / kMinTapsPerShare, 1, std::min<size_t>(cores, config_.beams));
     // Contiguous beams, cut where the running count of taps passes each share's part.
     shares_.assign(n, Share{});

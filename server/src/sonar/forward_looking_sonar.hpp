@@ -21,7 +21,9 @@ class ForwardLookingSonar {
 public:
     // Validates; throws ConfigError. `surfaces` are the scene's (scene::Scene::surfaces),
     // which the G-buffer's surface index points into; without them it holds a Lambert μ.
-    explicit ForwardLookingSonar(const FlsConfig& config, const std::vector<acoustics::Material>& surfaces = {});
+    // `threads` caps the binning workers (0: one a core).
+    explicit ForwardLookingSonar(const FlsConfig& config, const std::vector<acoustics::Material>& surfaces = {},
+                                 std::size_t threads = 0);
 
     const FlsConfig& config() const { return config_; }
     // Takes a config of the same geometry (frequency, gain, output); throws
@@ -43,7 +45,7 @@ private:
         int firstBeam = 0, endBeam = 0;
         std::vector<std::vector<PixelTap>> taps;  // per view
     };
-    void splitBeams();
+    void splitBeams(std::size_t threads);
 
     FlsConfig config_;
     std::vector<render::ViewSpec> views_;

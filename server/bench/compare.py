@@ -1,0 +1,111 @@
+"""make bench-compare: before and after on one machine, in one run.
+
+Builds an earlier commit (BASE, default 2d1c41c) in a worktree of its own, with this tree's
+server/bench/bench_fls.cpp dropped into it, so that both builds time the very same workloads
+(the bench uses only pipeline calls both commits have). Then runs the two sonarsim-bench back to
+back, and the Oculus head bench against both daemons, and writes compare.md and compare.json:
+each workload's median and p95 before and after, and the ratio of the medians.
+
+    .venv/bin/python server/bench/compare.py --base 2d1c41c --out reports/bench
+"""
+
+import argparse
+import json
+import shutil
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import bench_oculus
+from bench_common import cpu_model
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def build_base(base, work):
+    src = work / "src"
+    if not src.exists():
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(src), base], check=True)
+    subprocess.run(["git", "-C", str(src), "checkout", "--detach", "--force", base], check=True)
+    for name in ("bench_fls.cpp", "bench_support.hpp"):
+        shutil.copy(ROOT / "server" / "bench" / name, src / "server" / "bench" / name)
+    build = src / "build"
+    subprocess.run(["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],
+                   check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", str(build), "--target", "sonarsim-bench", "sonarsimd"], check=True)
+    return build
+
+
+def bench(build, frames, out):
+    subprocess.run([str(build / "sonarsim-bench"), "--frames", str(frames), "--out", str(out)], check=True,
+                   stdout=subprocess.DEVNULL)
+    return json.loads((out / "fls.json").read_text())
+
+
+def rows(before, after):
+    """(workload, stage, before, after) for every scene stage and acoustic-term row both have."""
+    out = []
+    old = {s["name"]: s for s in before["scenes"]}
+    for s in after["scenes"]:
+        if s["name"] in old:
+            for stage in ("render", "readback", "binning", "end_to_end"):
+                out.append((s["name"], stage, old[s["name"]]["stages"][stage], s["stages"][stage]))
+    old_terms = {t["terms"]: t for t in before["acoustic_terms"]}
+    for t in after["acoustic_terms"]:
+        if t["terms"] in old_terms:
+            b, a = old_terms[t["terms"]]["end_to_end_ms"], t["end_to_end_ms"]
+            out.append((f"terms: {t['terms']}", "end_to_end", {"median_ms": b["median"], "p95_ms": b["p95"]},
+                        {"median_ms": a["median"], "p95_ms": a["p95"]}))
+    for b, a in zip(before["ping360"]["ranges"], after["ping360"]["ranges"]):
+        out.append((f"Ping360 ping to {a['max_range']:g} m", "end_to_end", b["stages"]["end_to_end"],
+                    a["stages"]["end_to_end"]))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", default="2d1c41c")
+    ap.add_argument("--work", type=Path, default=ROOT / "build-base")
+    ap.add_argument("--frames", type=int, default=200)
+    ap.add_argument("--oculus-seconds", type=float, default=20.0)
+    ap.add_argument("--out", type=Path, default=ROOT / "reports" / "bench")
+    args = ap.parse_args()
+    base_build = build_base(args.base, args.work)
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                          check=True).stdout.strip()
+    with tempfile.TemporaryDirectory() as tmp:
+        after = bench(ROOT / "build", args.frames, Path(tmp) / "after")
+        before = bench(base_build, args.frames, Path(tmp) / "before")
+    oculus_after = bench_oculus.measure(str(ROOT / "build" / "sonarsimd"), args.oculus_seconds)
+    oculus_before = bench_oculus.measure(str(base_build / "sonarsimd"), args.oculus_seconds)
+
+    date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    table = rows(before, after)
+    md = ["# Before and after", "", f"- date: {date}", f"- machine: {cpu_model()}, {after['machine']['cores']} cores",
+          f"- GL: {after['gl']['backend']}, {after['gl']['renderer']}",
+          f"- before: {args.base}; after: {head} (its working tree); the same bench source, "
+          f"{args.frames} frames a scene ({args.frames // 2} for the terrain and the Oculus fan)",
+          f"- peak RSS of `sonarsimd --once` on the demo: {before['daemon_peak_rss_mb']:.1f} MB before, "
+          f"{after['daemon_peak_rss_mb']:.1f} MB after", "",
+          "| workload | stage | before median ms | before p95 | after median ms | after p95 | speed-up |",
+          "|---|---|---|---|---|---|---|"]
+    for name, stage, b, a in table:
+        md.append(f"| {name} | {stage} | {b['median_ms']:.3f} | {b['p95_ms']:.3f} | {a['median_ms']:.3f} | "
+                  f"{a['p95_ms']:.3f} | {b['median_ms'] / a['median_ms']:.2f}× |")
+    md += ["", "## Oculus M750d head over TCP (one SimpleFire at 40 Hz, 512 beams; the preset's terms)", "",
+           "| range | promised pings/s | before pings/s | before p95 interval, periods | after pings/s | "
+           "after p95 interval, periods |", "|---|---|---|---|---|---|"]
+    for b, a in zip(oculus_before, oculus_after):
+        md.append(f"| {a['range_m']:g} m | {a['promised_hz']:g} | {b['pings_per_s']:.1f} | "
+                  f"{b['p95_interval_periods']:.2f} | {a['pings_per_s']:.1f} | {a['p95_interval_periods']:.2f} |")
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "compare.json").write_text(json.dumps(
+        {"date": date, "base": args.base, "head": head, "before": before, "after": after,
+         "oculus_before": oculus_before, "oculus_after": oculus_after}, indent=2) + "\n")
+    (args.out / "compare.md").write_text("\n".join(md) + "\n")
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
