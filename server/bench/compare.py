@@ -3,8 +3,10 @@
 Builds an earlier commit (BASE, default 2d1c41c) in a worktree of its own, with this tree's
 server/bench/bench_fls.cpp dropped into it, so that both builds time the very same workloads
 (the bench uses only pipeline calls both commits have). Then runs the two sonarsim-bench back to
-back, and the Oculus head bench against both daemons, and writes compare.md and compare.json:
-each workload's median and p95 before and after, and the ratio of the medians.
+back, and the Oculus head bench against both daemons, for a few rounds in alternating order (a
+shared VM's speed drifts by tens of percent over minutes), and writes compare.md and
+compare.json: each workload's median and p95 before and after (the median over the rounds of
+each round's figure), and the ratio of the medians.
 
     .venv/bin/python server/bench/compare.py --base 2d1c41c --out reports/bench
 """
@@ -12,6 +14,7 @@ each workload's median and p95 before and after, and the ratio of the medians.
 import argparse
 import json
 import shutil
+import statistics
 import subprocess
 import tempfile
 import time
@@ -43,6 +46,32 @@ def bench(build, frames, out):
     return json.loads((out / "fls.json").read_text())
 
 
+def combine(runs):
+    """One bench report whose every timing is the median of the rounds' (the first round's layout)."""
+    out = json.loads(json.dumps(runs[0]))
+    for i, scene in enumerate(out["scenes"]):
+        for stage, summary in scene["stages"].items():
+            for key in summary:
+                summary[key] = statistics.median([r["scenes"][i]["stages"][stage][key] for r in runs])
+    for i, term in enumerate(out["acoustic_terms"]):
+        for part in ("binning_ms", "end_to_end_ms"):
+            for key in term[part]:
+                term[part][key] = statistics.median([r["acoustic_terms"][i][part][key] for r in runs])
+    for i, ping in enumerate(out["ping360"]["ranges"]):
+        for stage, summary in ping["stages"].items():
+            for key in summary:
+                summary[key] = statistics.median([r["ping360"]["ranges"][i]["stages"][stage][key] for r in runs])
+    return out
+
+
+def combine_oculus(runs):
+    out = json.loads(json.dumps(runs[0]))
+    for i, row in enumerate(out):
+        for key in ("pings_per_s", "median_interval_ms", "p95_interval_periods"):
+            row[key] = statistics.median([r[i][key] for r in runs])
+    return out
+
+
 def rows(before, after):
     """(workload, stage, before, after) for every scene stage and acoustic-term row both have."""
     out = []
@@ -67,25 +96,32 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--base", default="2d1c41c")
     ap.add_argument("--work", type=Path, default=ROOT / "build-base")
-    ap.add_argument("--frames", type=int, default=200)
-    ap.add_argument("--oculus-seconds", type=float, default=20.0)
+    ap.add_argument("--frames", type=int, default=100)
+    ap.add_argument("--oculus-seconds", type=float, default=10.0)
+    ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--out", type=Path, default=ROOT / "reports" / "bench")
     args = ap.parse_args()
     base_build = build_base(args.base, args.work)
     head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                           check=True).stdout.strip()
+    builds = {"after": ROOT / "build", "before": base_build}
+    runs = {"after": [], "before": []}
+    oculus = {"after": [], "before": []}
     with tempfile.TemporaryDirectory() as tmp:
-        after = bench(ROOT / "build", args.frames, Path(tmp) / "after")
-        before = bench(base_build, args.frames, Path(tmp) / "before")
-    oculus_after = bench_oculus.measure(str(ROOT / "build" / "sonarsimd"), args.oculus_seconds)
-    oculus_before = bench_oculus.measure(str(base_build / "sonarsimd"), args.oculus_seconds)
+        for r in range(args.rounds):
+            for name in ("after", "before") if r % 2 == 0 else ("before", "after"):
+                runs[name].append(bench(builds[name], args.frames, Path(tmp) / f"{name}{r}"))
+                oculus[name].append(bench_oculus.measure(str(builds[name] / "sonarsimd"), args.oculus_seconds))
+    after, before = combine(runs["after"]), combine(runs["before"])
+    oculus_after, oculus_before = combine_oculus(oculus["after"]), combine_oculus(oculus["before"])
 
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     table = rows(before, after)
     md = ["# Before and after", "", f"- date: {date}", f"- machine: {cpu_model()}, {after['machine']['cores']} cores",
           f"- GL: {after['gl']['backend']}, {after['gl']['renderer']}",
           f"- before: {args.base}; after: {head} (its working tree); the same bench source, "
-          f"{args.frames} frames a scene ({args.frames // 2} for the terrain and the Oculus fan)",
+          f"{args.frames} frames a scene ({args.frames // 2} for the terrain and the Oculus fan), "
+          f"{args.rounds} rounds in alternating order, each figure the median of the rounds'",
           f"- peak RSS of `sonarsimd --once` on the demo: {before['daemon_peak_rss_mb']:.1f} MB before, "
           f"{after['daemon_peak_rss_mb']:.1f} MB after", "",
           "| workload | stage | before median ms | before p95 | after median ms | after p95 | speed-up |",
