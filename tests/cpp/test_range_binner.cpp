@@ -162,19 +162,6 @@ TEST(RangeBinner, AHugeGradientCannotMoveAPartialTapFarFromItsPixel) {
     EXPECT_NEAR(sum(data), 0.01, 1e-6);
 }
 
-TEST(RangeBinner, MergedAccumulatorsEqualOne) {
-    const RangeWindow w{0.0, 10.0, 100};
-    sonar::BinAccumulator all(2, w), a(2, w), b(2, w);
-    for (auto* acc : {&all, &a}) acc->add(0, 1.234, 5.678, 0.3);
-    for (auto* acc : {&all, &b}) acc->add(1, 2.0, 2.05, 0.7);
-    for (auto* acc : {&all, &b}) acc->add(0, 0.01, 9.75, 0.1);
-    a.merge(b);
-    std::vector<float> x, y;
-    all.finish(x);
-    a.finish(y);
-    EXPECT_EQ(x, y);
-}
-
 TEST(RangeBinner, APartialTapTakesTheRangeOfItsOwnPart) {
     // Range grows 1 m per row; the tap is the upper half of the pixel, so it
     // covers 10.0–10.5 m (the pixel as a whole covers 9.5–10.5 m).
@@ -245,7 +232,9 @@ TEST(RangeBinner, ATrapezoidsBinsAreItsExactIntegralsAndEndCleanly) {
                 for (int k = 0; k < 64; ++k) {
                     const double exact = below(k + 1.0) - below(k);
                     EXPECT_NEAR(out[size_t(k)], exact, 1e-9 + 1e-5 * exact) << x0 << " " << width << " " << rampShare << " bin " << k;
-                    if (k > x1) EXPECT_EQ(out[size_t(k)], 0.0f) << x0 << " " << width << " " << rampShare << " bin " << k;
+                    if (k > x1) {
+                        EXPECT_EQ(out[size_t(k)], 0.0f) << x0 << " " << width << " " << rampShare << " bin " << k;
+                    }
                 }
             }
 }

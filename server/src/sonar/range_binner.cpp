@@ -18,14 +18,6 @@ BinAccumulator::BinAccumulator(int beams, const RangeWindow& window)
       stride_(static_cast<size_t>(beams)),
       diff_(static_cast<size_t>(beams) * (window.bins + 3), 0) {}
 
-void BinAccumulator::clear() { std::fill(diff_.begin(), diff_.end(), 0); }
-
-void BinAccumulator::merge(const BinAccumulator& other) {
-    std::uint64_t* d = diff_.data();
-    const std::uint64_t* o = other.diff_.data();
-    for (size_t i = 0; i < diff_.size(); ++i) d[i] += o[i];
-}
-
 void BinAccumulator::add(int beam, double lo, double hi, double energy) {
     if (beam < 0 || beam >= beams_) throw std::out_of_range("BinAccumulator::add: beam out of range");
     // A tap's energy is at most μ · 1 · 4π; more, or NaN, has no fixed-point value.
@@ -158,13 +150,6 @@ void MeanAccumulator::clear() {
     std::fill(count_.begin(), count_.end(), 0);
 }
 
-void MeanAccumulator::merge(const MeanAccumulator& o) {
-    for (size_t i = 0; i < sum_.size(); ++i) {
-        sum_[i] += o.sum_[i];
-        count_[i] += o.count_[i];
-    }
-}
-
 void accumulateCerqueira(const render::GBuffer& g, const std::vector<PixelTap>& taps, const RangeWindow& w,
                          double alpha, MeanAccumulator& means, const Surfaces& surfaces) {
     const float* px = g.rgba.data();
@@ -203,20 +188,10 @@ void SpeckleAccumulator::factorsBeams(std::vector<float>& out, int first, int en
         }
 }
 
-void SpeckleAccumulator::clear() { std::fill(cells_.begin(), cells_.end(), Cell{}); }
-
 void SpeckleAccumulator::clearBeams(int first, int end) {
     for (int k = 0; k < bins_; ++k) {
         Cell* row = cells_.data() + static_cast<size_t>(k) * beams_;
         std::fill(row + first, row + end, Cell{});
-    }
-}
-
-void SpeckleAccumulator::merge(const SpeckleAccumulator& o) {
-    for (size_t i = 0; i < cells_.size(); ++i) {
-        cells_[i].re += o.cells_[i].re;
-        cells_[i].im += o.cells_[i].im;
-        cells_[i].energy += o.cells_[i].energy;
     }
 }
 

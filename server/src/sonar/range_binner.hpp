@@ -114,10 +114,8 @@ public:
     // The same for beams [first, end) of an `out` already beams × bins long,
     // so that workers that own those beams can each finish theirs.
     void finishBeams(std::vector<float>& out, int first, int end) const;
-    void clear();
+    // Zeroes beams [first, end), which a worker that owns them does before a ping.
     void clearBeams(int first, int end);
-    // Adds another accumulator of the same shape (exact, like every sum here).
-    void merge(const BinAccumulator& other);
 
     const RangeWindow& window() const { return window_; }
 
@@ -164,9 +162,7 @@ public:
     void factors(std::vector<float>& out) const;
     // The same for beams [first, end) of an `out` already beams × bins long.
     void factorsBeams(std::vector<float>& out, int first, int end) const;
-    void clear();
     void clearBeams(int first, int end);
-    void merge(const SpeckleAccumulator& other);
 
 private:
     static constexpr double kUnitsPerAmplitude = 4294967296.0;       // 2^32; |√E g| < 64
@@ -227,7 +223,6 @@ public:
     void add(int beam, int bin, double value);  // value in [0, 1]
     void finish(std::vector<float>& out) const;
     void clear();
-    void merge(const MeanAccumulator& other);
 
 private:
     static constexpr double kUnits = 1099511627776.0;  // 2^40
