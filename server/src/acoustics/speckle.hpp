@@ -39,8 +39,8 @@ struct Scatterer {
     double modulus;
     double phase;  // rad
 };
-// The three coordinates are mixed side by side, not one after another, so
-// that a tap waits for two splitmix64 steps and a key's, not six.
+// The cell's key. The three coordinates are mixed side by side, not one
+// after another: two splitmix64 steps deep, not three, and four in all, not six.
 inline std::uint64_t cellKey(std::uint64_t seed, std::int64_t ix, std::int64_t iy, std::int64_t iz) {
     const std::uint64_t a = splitmix(std::uint64_t(ix) ^ seed);
     const std::uint64_t b = splitmix(std::uint64_t(iy) + 0x632BE59BD9B4E019ull);
