@@ -1,6 +1,6 @@
 """The CAN bridge (clients/can, sonarsim-can): sonarsim as an NMEA 2000 node.
 
-Codec tests check the bridge's PGNs against the reference's bytes (device-protocols.md §5.3) and
+Codec tests check the bridge's PGNs against the reference's bytes (docs/device-protocols.md §5.3) and
 decode them with PyPI ``nmea2000``; the pose tests check the NED/FRD → ENU/FLU conversion against
 protocol/README.md's matrix formula and hand-worked cases. The bus tests run the real parts: the
 virtual slcan bus (sonarsim-slcan-bus) with the bridge on one pty (python-can's slcan interface)
@@ -99,7 +99,7 @@ def encode(message):
 def test_water_depth_is_the_references_frame():
     frames = encode(node.water_depth(0, 3.75, 0.5, 100.0, source=0x23))
     assert len(frames) == 1
-    # device-protocols.md §5.3: priority 3, PGN 128267, source 0x23.
+    # docs/device-protocols.md §5.3: priority 3, PGN 128267, source 0x23.
     assert frames[0].arbitration_id == 0x0DF50B23 and frames[0].is_extended_id
     assert bytes(frames[0].data) == bytes.fromhex("00 77 01 00 00 F4 01 0A")
     decoded = NMEA2000Decoder().decode(frames[0])

@@ -1,7 +1,7 @@
 // The Blueprint Subsea Oculus M-series wire messages: the 16-byte header,
 // SimpleFire v1/v2 (host → sonar), SimplePingResult v1/v2 (sonar → host)
 // and the UDP OculusStatusMsg; little-endian, packed, at the offsets of
-// shared/reference/device-protocols.md §2 (Oculus.h of Blueprint's SDK, as
+// docs/device-protocols.md §2 (Oculus.h of Blueprint's SDK, as
 // shipped in liboculus). A resynchronising parser frames the TCP stream.
 // Pure: no sockets.
 #pragma once
