@@ -12,10 +12,11 @@
 #   make test   build, then run every C++ (ctest) and Python (pytest) test
 #   make bench  build, then time the FLS frame stage by stage (demo, every
 #               acoustic term, rough seabed, terrain, Oculus fan), the TCP
-#               path, the Ping360 and the Oculus heads: reports/bench/
-#   make bench-compare  the same FLS workloads and the Oculus head, built
-#               at BASE (default 2d1c41c) and here, back to back on this
-#               machine: reports/bench/compare.md
+#               path, the Ping360 and the Oculus heads, and a whole vehicle
+#               in one daemon: reports/bench/
+#   make bench-compare  the same FLS workloads, the Oculus head and the
+#               whole vehicle, built at BASE (default 2d1c41c) and here,
+#               back to back on this machine: reports/bench/compare.md
 #   make report build, then measure error against run time against the
 #               ray-traced reference: reports/accuracy.md and its figures
 #   make reliability  build, then shutdown, churn, 32 subscribers, a pose
@@ -89,6 +90,7 @@ bench: build
 	$(BUILD)/sonarsim-bench-tcp --pings 200 --out reports/bench
 	$(VENV)/bin/python server/bench/bench_ping360.py --daemon $(BUILD)/sonarsimd --out reports/bench
 	$(VENV)/bin/python server/bench/bench_oculus.py --daemon $(BUILD)/sonarsimd --out reports/bench
+	$(VENV)/bin/python server/bench/bench_vehicle.py --daemon $(BUILD)/sonarsimd --out reports/bench
 
 BASE ?= 2d1c41c
 bench-compare: build

@@ -34,6 +34,7 @@ add_library(sonarsim_core STATIC
   src/scene/mesh_tiling.cpp
   src/scene/scene_stats.cpp
   src/scene/sdf_world.cpp
+  src/parallel/ordered_stage.cpp
   src/parallel/worker_pool.cpp
   src/sonar/fls_config.cpp
   src/sonar/view_plan.cpp

@@ -21,16 +21,10 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 import oculus_wire  # noqa: E402  (the wire as the protocol reference gives it, apart from the daemon's codec)
 
-from bench_common import cpu_model, running_daemon  # noqa: E402
+from bench_common import cpu_model, free_port, running_daemon  # noqa: E402
 
 RATE_40HZ = 2  # pingRate code: 10, 15, 40, 5, 2 Hz
 SOUND_SPEED = 1500.0
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def read_message(sock):

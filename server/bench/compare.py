@@ -3,7 +3,7 @@
 Builds an earlier commit (BASE, default 2d1c41c) in a worktree of its own, with this tree's
 server/bench/bench_fls.cpp dropped into it, so that both builds time the very same workloads
 (the bench uses only pipeline calls both commits have). Then runs the two sonarsim-bench back to
-back, and the Oculus head bench against both daemons, for a few rounds in alternating order (a
+back, and the Oculus head and whole-vehicle benches against both daemons, for a few rounds in alternating order (a
 shared VM's speed drifts by tens of percent over minutes), and writes compare.md and
 compare.json: each workload's median and p95 before and after (the median over the rounds of
 each round's figure), and the ratio of the medians.
@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import bench_oculus
+import bench_vehicle
 from bench_common import cpu_model
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,6 +73,16 @@ def combine_oculus(runs):
     return out
 
 
+def combine_vehicle(runs):
+    out = json.loads(json.dumps(runs[0]))
+    out["daemon_cores"] = statistics.median([r["daemon_cores"] for r in runs])
+    for i, row in enumerate(out["streams"]):
+        for key in ("hz", "rate_error", "p95_interval_periods", "max_interval_periods"):
+            row[key] = statistics.median([r["streams"][i][key] for r in runs])
+        row["error"] = "; ".join(sorted({r["streams"][i]["error"] for r in runs if r["streams"][i]["error"]})) or None
+    return out
+
+
 def rows(before, after):
     """(workload, stage, before, after) for every scene stage and acoustic-term row both have."""
     out = []
@@ -98,6 +109,7 @@ def main():
     ap.add_argument("--work", type=Path, default=ROOT / "build-base")
     ap.add_argument("--frames", type=int, default=100)
     ap.add_argument("--oculus-seconds", type=float, default=10.0)
+    ap.add_argument("--vehicle-seconds", type=float, default=30.0)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--out", type=Path, default=ROOT / "reports" / "bench")
     args = ap.parse_args()
@@ -107,13 +119,17 @@ def main():
     builds = {"after": ROOT / "build", "before": base_build}
     runs = {"after": [], "before": []}
     oculus = {"after": [], "before": []}
+    vehicle = {"after": [], "before": []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(args.rounds):
             for name in ("after", "before") if r % 2 == 0 else ("before", "after"):
                 runs[name].append(bench(builds[name], args.frames, Path(tmp) / f"{name}{r}"))
                 oculus[name].append(bench_oculus.measure(str(builds[name] / "sonarsimd"), args.oculus_seconds))
+                vehicle[name].append(bench_vehicle.measure(str(builds[name] / "sonarsimd"), args.vehicle_seconds,
+                                                           5.0, Path(tmp)))
     after, before = combine(runs["after"]), combine(runs["before"])
     oculus_after, oculus_before = combine_oculus(oculus["after"]), combine_oculus(oculus["before"])
+    vehicle_after, vehicle_before = combine_vehicle(vehicle["after"]), combine_vehicle(vehicle["before"])
 
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     table = rows(before, after)
@@ -135,10 +151,19 @@ def main():
     for b, a in zip(oculus_before, oculus_after):
         md.append(f"| {a['range_m']:g} m | {a['promised_hz']:g} | {b['pings_per_s']:.1f} | "
                   f"{b['p95_interval_periods']:.2f} | {a['pings_per_s']:.1f} | {a['p95_interval_periods']:.2f} |")
+    md += ["", f"## A whole vehicle in one daemon ({args.vehicle_seconds:g} s a round; server/bench/bench_vehicle.py)", "",
+           f"The daemon used {vehicle_before['daemon_cores']:.2f} cores before, {vehicle_after['daemon_cores']:.2f} after. "
+           "Holds: within 2 % of the promised rate, no interval over two periods.", "",
+           "| stream | promised pings/s | before pings/s | before longest interval, periods | after pings/s | "
+           "after longest interval, periods | holds after |", "|---|---|---|---|---|---|---|"]
+    for b, a in zip(vehicle_before["streams"], vehicle_after["streams"]):
+        md.append(f"| {a['stream']} | {a['promised_hz']:.2f} | {b['hz']:.2f} | {b['max_interval_periods']:.2f} | "
+                  f"{a['hz']:.2f} | {a['max_interval_periods']:.2f} | {'yes' if bench_vehicle.held(a) else 'no'} |")
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "compare.json").write_text(json.dumps(
         {"date": date, "base": args.base, "head": head, "before": before, "after": after,
-         "oculus_before": oculus_before, "oculus_after": oculus_after}, indent=2) + "\n")
+         "oculus_before": oculus_before, "oculus_after": oculus_after, "vehicle_before": vehicle_before,
+         "vehicle_after": vehicle_after}, indent=2) + "\n")
     (args.out / "compare.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
 

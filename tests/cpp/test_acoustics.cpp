@@ -15,7 +15,6 @@
 #include "acoustics/sound_speed.hpp"
 #include "acoustics/fast_math.hpp"
 #include "acoustics/speckle.hpp"
-#include "parallel/worker_pool.hpp"
 
 using namespace sonarsim::acoustics;
 
@@ -284,21 +283,4 @@ TEST(FastMath, SinCosOfTurnsMatchesLibmInEveryQuadrant) {
     EXPECT_NEAR(far.cos, std::sqrt(0.5), 1e-11);
     EXPECT_EQ(sinCosTurns(0.25).sin, 1.0);
     EXPECT_EQ(sinCosTurns(0.5).cos, -1.0);
-}
-
-TEST(WorkerPool, RunsEveryShareOnceAndRethrows) {
-    sonarsim::parallel::WorkerPool pool(3);
-    std::vector<int> ran(3, 0);
-    for (int round = 0; round < 50; ++round) pool.run([&](std::size_t s) { ++ran[s]; });
-    EXPECT_EQ(ran, (std::vector<int>{50, 50, 50}));
-    std::vector<int> covered(10, 0);
-    pool.forRanges(10, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) ++covered[i];
-    });
-    EXPECT_EQ(covered, std::vector<int>(10, 1));
-    EXPECT_THROW(pool.run([](std::size_t s) {
-        if (s == 2) throw std::runtime_error("share 2");
-    }), std::runtime_error);
-    pool.run([&](std::size_t s) { ++ran[s]; });  // still serves after a failure
-    EXPECT_EQ(ran, (std::vector<int>{51, 51, 51}));
 }

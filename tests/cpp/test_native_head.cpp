@@ -1,8 +1,10 @@
 // The native head's pure codec, the listen URLs, and the CRC's two paths.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "heads/native/native_codec.hpp"
@@ -55,6 +57,45 @@ TEST(NativeHead, QuantisesEnergyOnTheDbWindow) {
     EXPECT_FLOAT_EQ(v[2], -100.0f);
     EXPECT_FLOAT_EQ(v[3], -20.0f);
     EXPECT_FLOAT_EQ(v[4], -100.0f);
+}
+
+TEST(NativeHead, LongU8FramesQuantiseAsTheDefinitionSaysEverySample) {
+    // A frame as long as a fan's takes a table, not a logarithm a sample: each
+    // code must still be round((10 log10 E − db_min) · s), s = 255 / (db_max −
+    // db_min), in that order (at a tie, as at 60 dB on [−300, 100], the order
+    // decides), clamped, and 0 for no echo. Tried on random floats of every
+    // magnitude, on each code's boundary and a few floats either side, and on
+    // windows narrower than the table's buckets and wider than the floats.
+    for (const auto& [dbMin, dbMax] : {std::pair{-100.0, -20.0}, {-60.0, -55.0}, {-300.0, 100.0}}) {
+        std::vector<float> energy{0.0f, -0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                                  std::numeric_limits<float>::infinity(), std::numeric_limits<float>::denorm_min(),
+                                  std::numeric_limits<float>::max()};
+        std::mt19937 random(7);
+        std::uniform_int_distribution<std::uint32_t> bits(0, 0x7F7FFFFFu);
+        for (int i = 0; i < 20000; ++i) {
+            const std::uint32_t b = bits(random);
+            float e;
+            std::memcpy(&e, &b, sizeof e);
+            energy.push_back(e);
+        }
+        const double step = (dbMax - dbMin) / 255.0;
+        for (int k = 0; k <= 256; ++k) {
+            float e = float(std::pow(10.0, (dbMin + (k - 0.5) * step) / 10.0));
+            for (int n = 0; n < 3; ++n) e = std::nextafter(e, 0.0f);
+            for (int n = 0; n < 7; ++n, e = std::nextafter(e, std::numeric_limits<float>::infinity()))
+                energy.push_back(e);
+        }
+        const std::string codes = sonar::encodeSamples(energy, sonar::SampleType::U8, dbMin, dbMax);
+        ASSERT_EQ(codes.size(), energy.size());
+        for (std::size_t i = 0; i < energy.size(); ++i) {
+            const double e = energy[i];
+            const double s = 255.0 / (dbMax - dbMin);
+            const double expected =
+                e > 0.0 ? std::clamp(std::round((10.0 * std::log10(e) - dbMin) * s), 0.0, 255.0) : 0.0;
+            ASSERT_EQ(std::uint8_t(codes[i]), std::uint8_t(expected))
+                << "E = " << e << " on [" << dbMin << ", " << dbMax << "]";
+        }
+    }
 }
 
 TEST(NativeHead, RefusesPosesThatAreNotPoses) {

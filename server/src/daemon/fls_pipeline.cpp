@@ -29,22 +29,33 @@ FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene
       renderer_(context, scene.root, render::loadGBufferProgram(shaderDir), sonar_.views(),
                 clipPlanesFor(sonar_.config(), sonar_.views())) {}
 
-sonar::SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, StageTimings* timings,
-                                    sonar::BinningStats* stats) {
-    using Clock = std::chrono::steady_clock;
+using Clock = std::chrono::steady_clock;
+
+FlsPipeline::Rendered FlsPipeline::render(const Pose& sonarPose, double timestamp) {
     render::RenderTimings rt;
     const auto t0 = Clock::now();
-    const auto& gbuffers = renderer_.render(sonarPose, &rt);
-    const auto t1 = Clock::now();
-    sonar::SonarFrame frame = sonar_.makeFrame(gbuffers, sonarPose, pingNumber_++, timestamp, stats);
-    const auto t2 = Clock::now();
+    renderer_.render(sonarPose, &rt);
+    const double wall = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return {sonarPose, timestamp, rt.renderMs, rt.readbackMs, wall};
+}
+
+sonar::SonarFrame FlsPipeline::bin(const Rendered& rendered, StageTimings* timings, sonar::BinningStats* stats) {
+    const auto t0 = Clock::now();
+    sonar::SonarFrame frame =
+        sonar_.makeFrame(renderer_.gbuffers(), rendered.sonarPose, pingNumber_++, rendered.timestamp, stats);
+    const double binning = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (timings) {
-        timings->renderMs = rt.renderMs;
-        timings->readbackMs = rt.readbackMs;
-        timings->binningMs = std::chrono::duration<double, std::milli>(t2 - t1).count();
-        timings->totalMs = std::chrono::duration<double, std::milli>(t2 - t0).count();
+        timings->renderMs = rendered.renderMs;
+        timings->readbackMs = rendered.readbackMs;
+        timings->binningMs = binning;
+        timings->totalMs = rendered.wallMs + binning;
     }
     return frame;
+}
+
+sonar::SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, StageTimings* timings,
+                                    sonar::BinningStats* stats) {
+    return bin(render(sonarPose, timestamp), timings, stats);
 }
 
 }  // namespace sonarsim::daemon

@@ -33,6 +33,19 @@ public:
     sonar::SonarFrame ping(const Pose& sonarPose, double timestamp, StageTimings* timings = nullptr,
                            sonar::BinningStats* stats = nullptr);
 
+    // ping() in two halves, for a caller that bins one sonar's ping while
+    // it renders another's. render() must run on the GL context's thread;
+    // bin() may run on any, and reads G-buffers that stay as they are
+    // until this pipeline's next render().
+    struct Rendered {
+        Pose sonarPose;
+        double timestamp = 0.0;
+        double renderMs = 0.0, readbackMs = 0.0, wallMs = 0.0;
+    };
+    Rendered render(const Pose& sonarPose, double timestamp);
+    sonar::SonarFrame bin(const Rendered& rendered, StageTimings* timings = nullptr,
+                          sonar::BinningStats* stats = nullptr);
+
     const sonar::ForwardLookingSonar& sonar() const { return sonar_; }
     // A config of the same geometry, in place (see sonar::sameGeometry).
     void retune(const sonar::FlsConfig& config) { sonar_.retune(config); }

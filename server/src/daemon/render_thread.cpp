@@ -81,60 +81,121 @@ void RenderThread::requestHeadPing(std::uint64_t session, std::uint64_t order, s
     wake_.notify_all();
 }
 
-Delivery RenderThread::renderHead(const Job& job) {
+void RenderThread::deliver(Sonar& s, Delivery d) {
+    s.stage->post([this, d = std::move(d)]() mutable { sink_(std::move(d)); });
+}
+
+void RenderThread::finishOn(Sonar& s, Delivery d, std::function<void(Delivery&)> finish) {
+    s.binning = s.stage->post([this, d = std::move(d), finish = std::move(finish)]() mutable {
+        try {
+            finish(d);
+        } catch (const std::exception& e) {
+            fail(d, e.what());
+        }
+        sink_(std::move(d));
+    });
+}
+
+void RenderThread::fail(Delivery& d, const std::string& why) {
+    d.error = "rendering failed: " + why;
+    d.frame.reset();
+    d.raw.reset();
+    if (d.kind == Delivery::Kind::HeadFrame) {
+        d.kind = Delivery::Kind::HeadFailed;
+    } else if (d.kind == Delivery::Kind::LockstepFrame) {
+        d.kind = Delivery::Kind::PingFailed;
+    } else {
+        // Reported through the sink (the server logs it); a sonar that
+        // keeps failing is retried once a second, not in a tight loop.
+        d.kind = Delivery::Kind::StreamFailed;
+        std::lock_guard<std::mutex> lock(mutex_);
+        sonars_[d.sonar].lastPing = Clock::now() + std::chrono::seconds(1);
+    }
+}
+
+void RenderThread::renderHead(const Job& job) {
     Sonar& h = heads_[job.sonar];
     Delivery d;
     d.kind = Delivery::Kind::HeadFrame;
     d.sonar = job.sonar;
     d.session = job.session;
     d.requestId = job.requestId;
-    if (!h.pipeline || !sonar::sameGeometry(job.spec.fls, h.spec.fls))
-        h.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
-    else
-        h.pipeline->retune(job.spec.fls);
-    h.spec.fls = job.spec.fls;
-    const Pose head = sonar::headPose(*job.vehicle * h.spec.mount, job.azimuth);
-    sonar::SonarFrame frame = h.pipeline->ping(head, job.stamp, &d.timings);
-    frame.pingNumber = h.pings++;
-    d.raw = std::make_shared<const sonar::SonarFrame>(std::move(frame));
-    return d;
+    // The last ping's binning reads the pipeline that this one may rebuild or retune.
+    h.stage->waitFor(h.binning);
+    try {
+        if (!h.pipeline || !sonar::sameGeometry(job.spec.fls, h.spec.fls))
+            h.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
+        else
+            h.pipeline->retune(job.spec.fls);
+        h.spec.fls = job.spec.fls;
+        const Pose head = sonar::headPose(*job.vehicle * h.spec.mount, job.azimuth);
+        const FlsPipeline::Rendered rendered = h.pipeline->render(head, job.stamp);
+        finishOn(h, std::move(d), [rendered, number = h.pings++, pipeline = h.pipeline.get()](Delivery& out) {
+            sonar::SonarFrame frame = pipeline->bin(rendered, &out.timings);
+            frame.pingNumber = number;
+            out.raw = std::make_shared<const sonar::SonarFrame>(std::move(frame));
+        });
+    } catch (const std::exception& e) {
+        fail(d, e.what());
+        deliver(h, std::move(d));
+    }
 }
 
-Delivery RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, std::uint64_t requestId) {
+void RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, Delivery d) {
     Sonar& s = sonars_[index];
-    Delivery d;
     d.sonar = index;
-    if (!s.pipeline) throw std::runtime_error("sonar '" + s.spec.name + "' has no pipeline");
-    const Pose sonarPose = vehicle * s.spec.mount;
-    sonar::SonarFrame frame;
-    if (s.scan) {
-        // An MSIS pings where its head points now, at the vehicle pose of this
-        // ping; the frame gives the head angle on the mount, as the FLS its beams.
-        const sonar::ScanPing head = s.scan->next();
-        frame = s.pipeline->ping(sonar::headPose(sonarPose, head.azimuth), stamp, &d.timings);
-        frame.sonarPose = sonarPose;
-        for (auto& azimuth : frame.beamAzimuths) azimuth += float(head.azimuth);
-    } else if (s.spec.sss) {
-        // An SSS renders its two channels at the vehicle pose of this ping,
-        // one after the other on its one pipeline; their stage times add up.
-        frame = sonar::sideScanPing(*s.spec.sss, sonarPose, [&](const Pose& channel) {
-            StageTimings t;
-            sonar::SonarFrame line = s.pipeline->ping(channel, stamp, &t);
-            d.timings += t;
-            return line;
+    s.stage->waitFor(s.binning);
+    try {
+        if (!s.pipeline) throw std::runtime_error("sonar '" + s.spec.name + "' has no pipeline");
+        const Pose sonarPose = vehicle * s.spec.mount;
+        // What the stage finishes: binning (unless done here), then the native frame.
+        std::function<sonar::SonarFrame(StageTimings&)> finish;
+        if (s.scan) {
+            // An MSIS pings where its head points now, at the vehicle pose of this
+            // ping; the frame gives the head angle on the mount, as the FLS its beams.
+            const sonar::ScanPing head = s.scan->next();
+            const FlsPipeline::Rendered rendered = s.pipeline->render(sonar::headPose(sonarPose, head.azimuth), stamp);
+            finish = [rendered, sonarPose, azimuth = head.azimuth, pipeline = s.pipeline.get()](StageTimings& t) {
+                sonar::SonarFrame frame = pipeline->bin(rendered, &t);
+                frame.sonarPose = sonarPose;
+                for (auto& a : frame.beamAzimuths) a += float(azimuth);
+                return frame;
+            };
+        } else if (s.spec.sss) {
+            // An SSS renders its two channels at the vehicle pose of this ping,
+            // one after the other on its one pipeline, so both are binned here;
+            // their stage times add up.
+            StageTimings both;
+            const auto channel = [&](const Pose& pose) {
+                StageTimings t;
+                sonar::SonarFrame line = s.pipeline->ping(pose, stamp, &t);
+                both += t;
+                return line;
+            };
+            auto frame = std::make_shared<sonar::SonarFrame>(sonar::sideScanPing(*s.spec.sss, sonarPose, channel));
+            finish = [frame, both](StageTimings& t) {
+                t = both;
+                return std::move(*frame);
+            };
+        } else {
+            const FlsPipeline::Rendered rendered = s.pipeline->render(sonarPose, stamp);
+            finish = [rendered, pipeline = s.pipeline.get()](StageTimings& t) { return pipeline->bin(rendered, &t); };
+        }
+        // The count is the sonar's, across reconfigurations that rebuild its pipeline.
+        finishOn(s, std::move(d), [finish, spec = s.spec, number = s.pings++](Delivery& out) {
+            sonar::SonarFrame frame = finish(out.timings);
+            frame.pingNumber = number;
+            const auto t0 = Clock::now();
+            protocol::v1::Envelope envelope;
+            envelope.set_request_id(out.requestId);
+            *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, spec);
+            out.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
+            out.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         });
-    } else {
-        frame = s.pipeline->ping(sonarPose, stamp, &d.timings);
+    } catch (const std::exception& e) {
+        fail(d, e.what());
+        deliver(s, std::move(d));
     }
-    // The count is the sonar's, across reconfigurations that rebuild its pipeline.
-    frame.pingNumber = s.pings++;
-    const auto t0 = Clock::now();
-    protocol::v1::Envelope envelope;
-    envelope.set_request_id(requestId);
-    *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, s.spec);
-    d.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
-    d.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    return d;
 }
 
 void RenderThread::apply(const Job& job) {
@@ -144,6 +205,8 @@ void RenderThread::apply(const Job& job) {
     d.session = job.session;
     d.requestId = job.requestId;
     d.kind = Delivery::Kind::ConfigApplied;
+    // The last ping's binning reads the pipeline that this may rebuild or retune.
+    s.stage->waitFor(s.binning);
     try {
         if (!s.pipeline || !sonar::sameGeometry(job.spec.fls, s.spec.fls)) {
             // The old pipeline stays until the new one exists.
@@ -162,7 +225,7 @@ void RenderThread::apply(const Job& job) {
                   (s.pipeline ? "; the previous config stays" : "");
     }
     d.spec = s.spec;
-    sink_(std::move(d));
+    deliver(s, std::move(d));
 }
 
 void RenderThread::run(std::promise<void>& ready) {
@@ -188,29 +251,13 @@ void RenderThread::run(std::promise<void>& ready) {
             if (job.kind == Job::Kind::Configure) {
                 apply(job);
             } else if (job.kind == Job::Kind::HeadPing) {
-                Delivery d;
-                try {
-                    d = renderHead(job);
-                } catch (const std::exception& e) {
-                    d.kind = Delivery::Kind::HeadFailed;
-                    d.session = job.session;
-                    d.error = std::string("rendering failed: ") + e.what();
-                }
-                d.sonar = job.sonar;
-                sink_(std::move(d));
+                renderHead(job);
             } else {
                 Delivery d;
-                try {
-                    d = render(job.sonar, *job.vehicle, job.stamp, job.requestId);
-                    d.kind = Delivery::Kind::LockstepFrame;
-                } catch (const std::exception& e) {
-                    d.kind = Delivery::Kind::PingFailed;
-                    d.error = std::string("rendering failed: ") + e.what();
-                }
-                d.sonar = job.sonar;
+                d.kind = Delivery::Kind::LockstepFrame;
                 d.session = job.session;
                 d.requestId = job.requestId;
-                sink_(std::move(d));
+                render(job.sonar, *job.vehicle, job.stamp, std::move(d));
             }
             lock.lock();
             continue;
@@ -250,24 +297,14 @@ void RenderThread::run(std::promise<void>& ready) {
         const double stamp = stamp_;
         lock.unlock();
         Delivery d;
-        try {
-            d = render(*next, vehicle, stamp, 0);
-            d.kind = Delivery::Kind::StreamFrame;
-        } catch (const std::exception& e) {
-            // Reported through the sink (the server logs it); a sonar that
-            // keeps failing is retried once a second, not in a tight loop.
-            d.kind = Delivery::Kind::StreamFailed;
-            d.sonar = *next;
-            d.error = std::string("rendering failed: ") + e.what();
-            lock.lock();
-            s.lastPing = Clock::now() + std::chrono::seconds(1);
-            lock.unlock();
-        }
-        sink_(std::move(d));
+        d.kind = Delivery::Kind::StreamFrame;
+        render(*next, vehicle, stamp, std::move(d));
         lock.lock();
     }
-    // GL objects go before the context.
+    // GL objects go before the context, once nothing bins with them.
     lock.unlock();
+    for (auto& s : sonars_) s.stage->drain();
+    for (auto& h : heads_) h.stage->drain();
     for (auto& s : sonars_) s.pipeline.reset();
     for (auto& h : heads_) h.pipeline.reset();
     context_.reset();

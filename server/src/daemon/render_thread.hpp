@@ -1,7 +1,11 @@
 // The one thread that owns the GL context: it renders every sonar, in
 // lockstep when asked and on each sonar's ping clock while anyone streams.
-// Other threads talk to it only through the calls below, which never wait
-// for a render; finished frames leave through the sink, on this thread.
+// Each rendered ping is binned on its sonar's own second stage, while this
+// thread renders the next sonar's; a sonar's next ping waits for its last
+// to be binned, and no sonar waits for another's binning. Other threads
+// talk to it only through the calls below, which never wait for a render.
+// What it hands out leaves through the sink, from the stage threads: each
+// sonar's (and each head's) in the order it was asked for.
 #pragma once
 
 #include <condition_variable>
@@ -18,6 +22,7 @@
 #include "daemon/fls_pipeline.hpp"
 #include "daemon/run_config.hpp"
 #include "gl/headless_context.hpp"
+#include "parallel/ordered_stage.hpp"
 #include "scene/sdf_world.hpp"
 #include "sonar/scan_schedule.hpp"
 
@@ -89,12 +94,24 @@ private:
         Demand demand;
         std::chrono::steady_clock::time_point lastPing{};
         std::optional<sonar::ScanSchedule> scan;  // an MSIS: where its head points next
+        // Bins, encodes and delivers this sonar's pings; a unique_ptr, as it holds a thread.
+        std::unique_ptr<parallel::OrderedStage> stage = std::make_unique<parallel::OrderedStage>();
+        std::uint64_t binning = 0;  // the stage's ticket for its last ping
     };
 
     void run(std::promise<void>& ready);
-    Delivery render(std::size_t sonar, const Pose& vehicle, double stamp, std::uint64_t requestId);
+    // Renders one ping of sonars_[sonar] and queues its binning; `d` says
+    // who asked (kind LockstepFrame or StreamFrame).
+    void render(std::size_t sonar, const Pose& vehicle, double stamp, Delivery d);
     void apply(const Job& job);
-    Delivery renderHead(const Job& job);
+    void renderHead(const Job& job);
+    // Hands `d` to the sink after everything queued before it on `s`.
+    void deliver(Sonar& s, Delivery d);
+    // The same, once `finish` has completed `d` on s's stage (binning,
+    // encoding); what it throws makes `d` a failure. Its ticket is s's last.
+    void finishOn(Sonar& s, Delivery d, std::function<void(Delivery&)> finish);
+    // `d` as the failure of what it was to carry.
+    void fail(Delivery& d, const std::string& why);
 
     const RunConfig& config_;
     const scene::Scene& scene_;

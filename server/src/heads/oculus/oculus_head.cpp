@@ -8,6 +8,7 @@
 #include "acoustics/echo_model.hpp"
 #include "acoustics/propagation.hpp"
 #include "acoustics/sound_speed.hpp"
+#include "heads/refusal.hpp"
 #include "sonar/sample_encoding.hpp"
 
 namespace sonarsim::heads::oculus {
@@ -15,11 +16,6 @@ namespace sonarsim::heads::oculus {
 namespace {
 
 // A fire the device would not take; the head ignores it.
-class Refusal : public std::invalid_argument {
-public:
-    using std::invalid_argument::invalid_argument;
-};
-
 [[noreturn]] void refuse(const std::string& field, double got) {
     throw Refusal("simple_fire: " + field + " " + std::to_string(got) + " is refused");
 }
@@ -176,13 +172,19 @@ std::string OculusHead::answer(const Ping& p, const sonar::SonarFrame& frame) co
         m.bearings.push_back(std::int16_t(std::lround(rad2deg(double(azimuth)) * 100.0)));
     // Beam-major energy to rows of beams, nearest row first: the codes are
     // turned, 1 or 2 bytes each, not the floats.
-    const std::size_t beams = frame.beams(), bins = frame.bins(), size = wide ? 2 : 1;
+    const std::size_t beams = frame.beams(), bins = frame.bins();
     const std::string codes = sonar::encodeSamples(
         frame.data, wide ? sonar::SampleType::U16 : sonar::SampleType::U8, fan.dbMin, fan.dbMax);
     m.samples.resize(codes.size());
-    for (std::size_t b = 0; b < beams; ++b)
-        for (std::size_t k = 0; k < bins; ++k)
-            std::memcpy(&m.samples[(k * beams + b) * size], &codes[(b * bins + k) * size], size);
+    // A loop for each code size, so that each copy is a load and a store, not a call.
+    const auto turn = [&](auto code) {
+        for (std::size_t b = 0; b < beams; ++b)
+            for (std::size_t k = 0; k < bins; ++k)
+                std::memcpy(&m.samples[(k * beams + b) * sizeof code], &codes[(b * bins + k) * sizeof code],
+                            sizeof code);
+    };
+    if (wide) turn(std::uint16_t{});
+    else turn(std::uint8_t{});
     if (p.applied.flags & flag::SendGain) m.rowGains = p.rowGains;
     return m.encode();
 }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "acoustics/constants.hpp"
+#include "heads/refusal.hpp"
 #include "sonar/sample_encoding.hpp"
 
 namespace sonarsim::heads::ping1d {
@@ -23,17 +24,6 @@ constexpr double kPulseResolution = 0.048;
 constexpr double kMinPulseCycles = 3.0;
 constexpr std::uint8_t kFirmwareType = 1, kFirmwareModel = 1;  // firmware_version: echosounder, Ping1D
 
-// A value the device refuses; handle() turns it into a nack.
-class Refusal : public std::invalid_argument {
-public:
-    using std::invalid_argument::invalid_argument;
-};
-
-void check(const char* message, const char* field, std::uint64_t value, std::uint64_t lo, std::uint64_t hi) {
-    if (value < lo || value > hi)
-        throw Refusal(std::string(message) + ": " + field + " " + std::to_string(value) + " outside " +
-                      std::to_string(lo) + ".." + std::to_string(hi));
-}
 
 bool isMeasurement(std::uint16_t messageId) {
     return messageId == id::DistanceSimple || messageId == id::Distance || messageId == id::Profile;
@@ -110,14 +100,14 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
         case id::SetDeviceIdCommon: {
             const auto s = m.id == id::SetDeviceId ? SetDeviceId::decode(m.payload).value
                                                    : SetDeviceIdCommon::decode(m.payload).value;
-            check("set_device_id", "device_id", s, 0, 254);  // 255 is broadcast (ping1d.json)
+            checkRange("set_device_id", "device_id", s, 0, 254);  // 255 is broadcast (ping1d.json)
             deviceId_ = s;
             return ack();
         }
         case id::SetRange: {
             const auto r = SetRange::decode(m.payload);
-            check("set_range", "scan_length", r.scanLength, kMinScanLength, maxRange_);
-            check("set_range", "scan_start + scan_length", std::uint64_t(r.scanStart) + r.scanLength, kMinScanLength,
+            checkRange("set_range", "scan_length", r.scanLength, kMinScanLength, maxRange_);
+            checkRange("set_range", "scan_start + scan_length", std::uint64_t(r.scanStart) + r.scanLength, kMinScanLength,
                   maxRange_);
             settings_.scanStart = r.scanStart;
             settings_.scanLength = r.scanLength;
@@ -127,7 +117,7 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
         case id::SetSpeedOfSound: {
             const auto v = SetSpeedOfSound::decode(m.payload).value;
             // What water the renderer takes (sonar::validate); 343 m/s of air is not among it.
-            check("set_speed_of_sound", "speed_of_sound", v, std::uint64_t(acoustics::kMinSoundSpeed * 1000.0),
+            checkRange("set_speed_of_sound", "speed_of_sound", v, std::uint64_t(acoustics::kMinSoundSpeed * 1000.0),
                   std::uint64_t(acoustics::kMaxSoundSpeed * 1000.0));
             settings_.speedOfSound = v;
             changed();
@@ -135,7 +125,7 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
         }
         case id::SetModeAuto: {
             const auto v = SetModeAuto::decode(m.payload).value;
-            check("set_mode_auto", "mode_auto", v, 0, 1);
+            checkRange("set_mode_auto", "mode_auto", v, 0, 1);
             settings_.modeAuto = v == 1;
             if (!settings_.modeAuto) bounds_.reset();
             return ack();
@@ -145,14 +135,14 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
             return ack();
         case id::SetGainSetting: {
             const auto v = SetGainSetting::decode(m.payload).value;
-            check("set_gain_setting", "gain_setting", v, 0, std::size(kGains) - 1);
+            checkRange("set_gain_setting", "gain_setting", v, 0, std::size(kGains) - 1);
             settings_.gainSetting = v;
             changed();
             return ack();
         }
         case id::SetPingEnable: {
             const auto v = SetPingEnable::decode(m.payload).value;
-            check("set_ping_enable", "ping_enabled", v, 0, 1);
+            checkRange("set_ping_enable", "ping_enabled", v, 0, 1);
             if (v == 1 && !settings_.pingEnabled) reorder_ = true;
             settings_.pingEnabled = v == 1;
             return ack();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "heads/refusal.hpp"
 #include "sonar/sample_encoding.hpp"
 
 namespace sonarsim::heads::ping360 {
@@ -15,27 +16,16 @@ constexpr std::uint8_t kMode = 1;  // "1 for Ping360", whatever mode the host se
 constexpr std::uint8_t kDeviceTypePing360 = 2;
 constexpr std::uint8_t kDeviceRevision = 1;
 
-// A value the device refuses; handle() turns it into a nack.
-class Refusal : public std::invalid_argument {
-public:
-    using std::invalid_argument::invalid_argument;
-};
-
-void check(const char* message, const char* field, unsigned value, unsigned lo, unsigned hi) {
-    if (value < lo || value > hi)
-        throw Refusal(std::string(message) + ": " + field + " " + std::to_string(value) + " outside " +
-                      std::to_string(lo) + ".." + std::to_string(hi));
-}
 
 // Limits from the spec's field descriptions and ping-viewer's firmware
 // constants (at most 1200 samples, sample_period at least 80 ticks).
 void checkCommon(const char* message, unsigned mode, unsigned gain, unsigned td, unsigned sp, unsigned f, unsigned n) {
-    check(message, "mode", mode, 0, 1);  // brping's transmitAngle() sends 0, its set_*() 1
-    check(message, "gain_setting", gain, 0, 2);
-    check(message, "transmit_duration", td, 1, 1000);
-    check(message, "sample_period", sp, 80, 40000);
-    check(message, "transmit_frequency", f, 500, 1000);
-    check(message, "number_of_samples", n, 200, unsigned(kMaxSamples));
+    checkRange(message, "mode", mode, 0, 1);  // brping's transmitAngle() sends 0, its set_*() 1
+    checkRange(message, "gain_setting", gain, 0, 2);
+    checkRange(message, "transmit_duration", td, 1, 1000);
+    checkRange(message, "sample_period", sp, 80, 40000);
+    checkRange(message, "transmit_frequency", f, 500, 1000);
+    checkRange(message, "number_of_samples", n, 200, unsigned(kMaxSamples));
 }
 
 }  // namespace
@@ -98,8 +88,8 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
             const auto t = Transducer::decode(m.payload);
             checkCommon("transducer", t.mode, t.gainSetting, t.transmitDuration, t.samplePeriod, t.transmitFrequency,
                         t.numberOfSamples);
-            check("transducer", "angle", t.angle, 0, kGradiansPerTurn - 1);
-            check("transducer", "transmit", t.transmit, 0, 1);
+            checkRange("transducer", "angle", t.angle, 0, kGradiansPerTurn - 1);
+            checkRange("transducer", "transmit", t.transmit, 0, 1);
             // The host has taken over: a sweep stops, an unanswered ping is superseded.
             sweep_.reset();
             pending_.reset();
@@ -113,10 +103,10 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
             const auto a = AutoTransmit::decode(m.payload);
             checkCommon("auto_transmit", a.mode, a.gainSetting, a.transmitDuration, a.samplePeriod,
                         a.transmitFrequency, a.numberOfSamples);
-            check("auto_transmit", "start_angle", a.startAngle, 0, kGradiansPerTurn - 1);
-            check("auto_transmit", "stop_angle", a.stopAngle, 0, kGradiansPerTurn - 1);
-            check("auto_transmit", "num_steps", a.numSteps, 1, 10);
-            check("auto_transmit", "delay", a.delay, 0, 100);
+            checkRange("auto_transmit", "start_angle", a.startAngle, 0, kGradiansPerTurn - 1);
+            checkRange("auto_transmit", "stop_angle", a.stopAngle, 0, kGradiansPerTurn - 1);
+            checkRange("auto_transmit", "num_steps", a.numSteps, 1, 10);
+            checkRange("auto_transmit", "delay", a.delay, 0, 100);
             settings_ = Settings{a.gainSetting, a.startAngle, a.transmitDuration, a.samplePeriod, a.transmitFrequency,
                                  a.numberOfSamples};
             sweep_ = Sweep{a.startAngle, a.stopAngle, a.numSteps, a.delay, +1};
@@ -138,7 +128,7 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
             return {};
         case id::SetDeviceId: {
             const auto s = SetDeviceId::decode(m.payload);
-            check("set_device_id", "id", s.deviceId, 1, 254);
+            checkRange("set_device_id", "id", s.deviceId, 1, 254);
             deviceId_ = s.deviceId;
             return {{reply(id::Ack, Ack{id::SetDeviceId}.encode())}, {}};
         }
