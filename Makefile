@@ -9,7 +9,11 @@
 #               DEMO=demo_msis for the scanning sonar in a grid of posts,
 #               DEMO=demo_oculus for the manifold through an Oculus M750d,
 #               DEMO=demo_sss for a side-scan pass along it
-#   make test   build, then run every C++ (ctest) and Python (pytest) test
+#   make test   build, check the formatting, then run every C++ (ctest) and
+#               Python (pytest) test
+#   make format apply clang-format (.clang-format) and ruff (ruff.toml) to
+#               every tracked C++ and Python source; make format-check
+#               fails on any file they would change
 #   make bench  build, then time the FLS frame stage by stage (demo, every
 #               acoustic term, rough seabed, terrain, Oculus fan), the TCP
 #               path, the Ping360 and the Oculus heads, and a whole vehicle
@@ -32,7 +36,7 @@ OUT     ?= out
 JOBS    ?= $(shell nproc)
 PREFIX  ?= /usr/local
 
-.PHONY: all deps apt-deps build install run test bench bench-compare report reliability fuzz clean
+.PHONY: all deps apt-deps build install run test format format-check bench bench-compare report reliability fuzz clean
 
 all: build
 
@@ -51,6 +55,7 @@ $(VENV)/.installed: clients/python/pyproject.toml clients/can/pyproject.toml | a
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
 	$(VENV)/bin/pip install -q -e 'clients/python[test]' -e 'clients/can[test]'
+	$(VENV)/bin/pip install -q ruff==0.8.4
 	$(VENV)/bin/pip install -q --no-deps --target $(ORACLES)/brping-0.1.5 bluerobotics-ping==0.1.5
 	$(VENV)/bin/pip install -q --no-deps --target $(ORACLES)/oculus oculus-python==0.0.2a1
 	touch $@
@@ -81,7 +86,22 @@ run: build
 	trap 'kill $$daemon 2>/dev/null; wait $$daemon' EXIT INT TERM; \
 	$(VENV)/bin/sonarsim --wait 60 view tcp://127.0.0.1:$(PORT) $(VIEW) $(VIEW_ARGS_$(DEMO))
 
-test: build
+# Tracked files only: nothing generated, nothing under build folders.
+CXX_SOURCES = $(shell git ls-files '*.cpp' '*.hpp')
+PY_SOURCES  = $(shell git ls-files '*.py')
+
+format: deps
+	@clang-format -i $(CXX_SOURCES)
+	@$(VENV)/bin/ruff check --fix-only -q $(PY_SOURCES)
+	@$(VENV)/bin/ruff format -q $(PY_SOURCES)
+
+format-check: deps
+	@echo "format-check: clang-format on $(words $(CXX_SOURCES)) C++ files, ruff on $(words $(PY_SOURCES)) Python files"
+	@clang-format --dry-run --Werror $(CXX_SOURCES)
+	@$(VENV)/bin/ruff check -q $(PY_SOURCES)
+	@$(VENV)/bin/ruff format --check -q $(PY_SOURCES)
+
+test: build format-check
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	SONARSIM_BUILD_DIR=$(abspath $(BUILD)) $(VENV)/bin/python -m pytest tests/python
 

@@ -24,7 +24,6 @@ sys.path.insert(0, str(HERE.parents[1] / "clients" / "python"))
 import cobs.cobs  # noqa: E402
 import crc32c  # noqa: E402
 from google.protobuf import text_format  # noqa: E402
-
 from sonarsim import sonarsim_pb2 as pb  # noqa: E402
 from sonarsim import wire  # noqa: E402
 
@@ -33,8 +32,7 @@ def parse_txtpb(path: Path) -> pb.Envelope:
     return text_format.Parse(path.read_text(), pb.Envelope())
 
 
-def frame(payload: bytes, magic: bytes = b"SN", version: int = 1, flags: int = 0,
-          length: int | None = None) -> bytes:
+def frame(payload: bytes, magic: bytes = b"SN", version: int = 1, flags: int = 0, length: int | None = None) -> bytes:
     """A frame around any payload, its CRC right for whatever header it has."""
     body = struct.pack("<2sBBI", magic, version, flags, len(payload) if length is None else length) + payload
     return body + struct.pack("<I", crc32c.crc32c(body))
@@ -46,36 +44,65 @@ def bad_vectors(good: bytes) -> dict[str, tuple[bytes, str, str]]:
     # Envelope{request_id: 5, <field 99, length-delimited>: {1: "fls"}}: tag 99 << 3 | 2 = 794 = varint 9a 06.
     unknown = b"\x08\x05" + b"\x9a\x06\x05" + b"\x0a\x03fls"
     return {
-        "bad_magic": (frame(payload, magic=b"SX"), "ERROR_CODE_BAD_MAGIC",
-                      "magic 'S' 'X' instead of 'S' 'N' (the CRC is right for these bytes)"),
-        "bad_version": (frame(payload, version=2), "ERROR_CODE_UNSUPPORTED_VERSION",
-                        "framing version 2 (the CRC is right for these bytes)"),
-        "bad_flags": (frame(payload, flags=0x01), "ERROR_CODE_BAD_MAGIC",
-                      "flags byte 0x01; it must be 0 (the CRC is right for these bytes)"),
-        "bad_crc": (good[:-4] + bytes([good[-4] ^ 0x01]) + good[-3:], "ERROR_CODE_BAD_CRC",
-                    "get_config.bin with the lowest bit of its CRC-32C flipped"),
-        "too_long": (frame(b"", length=0xFFFFFFFF), "ERROR_CODE_FRAME_TOO_LONG",
-                     "a header saying 0xFFFFFFFF payload bytes, then the header's CRC (12 bytes); "
-                     "a receiver must refuse it from the 8 header bytes alone"),
-        "truncated": (good[:-3], "ERROR_CODE_BAD_MAGIC",
-                      "get_config.bin less its last 3 bytes: shorter than its header says. A stream "
-                      "decoder waits for more bytes; a complete frame (check_frame, a serial line) is refused"),
-        "not_an_envelope": (frame(b"not an Envelope"), "ERROR_CODE_MALFORMED_MESSAGE",
-                            "valid framing around the ASCII bytes 'not an Envelope' (0x6e: wire type 6, "
-                            "which does not exist)"),
-        "empty_envelope": (frame(b""), "ERROR_CODE_MALFORMED_MESSAGE",
-                           "valid framing around an empty payload: an Envelope without a body"),
-        "unknown_message": (frame(unknown), "ERROR_CODE_UNKNOWN_MESSAGE",
-                            "valid framing around Envelope{request_id: 5} plus field 99 (length-delimited, "
-                            "0a 03 'fls'), a body this version does not know"),
+        "bad_magic": (
+            frame(payload, magic=b"SX"),
+            "ERROR_CODE_BAD_MAGIC",
+            "magic 'S' 'X' instead of 'S' 'N' (the CRC is right for these bytes)",
+        ),
+        "bad_version": (
+            frame(payload, version=2),
+            "ERROR_CODE_UNSUPPORTED_VERSION",
+            "framing version 2 (the CRC is right for these bytes)",
+        ),
+        "bad_flags": (
+            frame(payload, flags=0x01),
+            "ERROR_CODE_BAD_MAGIC",
+            "flags byte 0x01; it must be 0 (the CRC is right for these bytes)",
+        ),
+        "bad_crc": (
+            good[:-4] + bytes([good[-4] ^ 0x01]) + good[-3:],
+            "ERROR_CODE_BAD_CRC",
+            "get_config.bin with the lowest bit of its CRC-32C flipped",
+        ),
+        "too_long": (
+            frame(b"", length=0xFFFFFFFF),
+            "ERROR_CODE_FRAME_TOO_LONG",
+            "a header saying 0xFFFFFFFF payload bytes, then the header's CRC (12 bytes); "
+            "a receiver must refuse it from the 8 header bytes alone",
+        ),
+        "truncated": (
+            good[:-3],
+            "ERROR_CODE_BAD_MAGIC",
+            "get_config.bin less its last 3 bytes: shorter than its header says. A stream "
+            "decoder waits for more bytes; a complete frame (check_frame, a serial line) is refused",
+        ),
+        "not_an_envelope": (
+            frame(b"not an Envelope"),
+            "ERROR_CODE_MALFORMED_MESSAGE",
+            "valid framing around the ASCII bytes 'not an Envelope' (0x6e: wire type 6, " "which does not exist)",
+        ),
+        "empty_envelope": (
+            frame(b""),
+            "ERROR_CODE_MALFORMED_MESSAGE",
+            "valid framing around an empty payload: an Envelope without a body",
+        ),
+        "unknown_message": (
+            frame(unknown),
+            "ERROR_CODE_UNKNOWN_MESSAGE",
+            "valid framing around Envelope{request_id: 5} plus field 99 (length-delimited, "
+            "0a 03 'fls'), a body this version does not know",
+        ),
     }
 
 
 def bad_serial_vectors() -> dict[str, tuple[bytes, str, str]]:
     """Serial-line-only defects: name -> (line bytes, ErrorCode name, what is wrong)."""
     return {
-        "bad_cobs": (b"\x09SN\x01\x00", "ERROR_CODE_BAD_MAGIC",
-                            "COBS code byte 0x09 runs past the end of its 4-byte frame, then 0x00"),
+        "bad_cobs": (
+            b"\x09SN\x01\x00",
+            "ERROR_CODE_BAD_MAGIC",
+            "COBS code byte 0x09 runs past the end of its 4-byte frame, then 0x00",
+        ),
     }
 
 

@@ -16,15 +16,6 @@
 // It uses only the pipeline's public calls that have not changed since
 // 2d1c41c, so that server/bench/compare.py can build this same file against
 // an older commit and time both on one machine.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-
-#include <CLI/CLI.hpp>
-#include <osg/Notify>
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,6 +27,14 @@
 #include <iostream>
 #include <numeric>
 #include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <nlohmann/json.hpp>
+#include <osg/Notify>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 
 #include "bench_support.hpp"
 #include "daemon/fls_pipeline.hpp"
@@ -49,9 +48,9 @@
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
+using bench::cpuModel;
 using bench::summarise;
 using bench::Summary;
-using bench::cpuModel;
 
 namespace {
 
@@ -238,10 +237,10 @@ std::string staticModel(const std::string& name, const std::string& pose, const 
 }
 
 struct Accuracy {
-    double scale;           // of the automatic pixel density, per axis
+    double scale;  // of the automatic pixel density, per axis
     std::string views;
-    double firstReturnErrorM;  // mean |first return − geometry| over all beams
-    double energyError;        // mean |E − E_exact| / E_exact over beams wholly inside max range
+    double firstReturnErrorM;   // mean |first return − geometry| over all beams
+    double energyError;         // mean |E − E_exact| / E_exact over beams wholly inside max range
     double wallEdgeErrorBeams;  // Σ |E − E_exact| over the beams at a wall's edge, in beams' worth
     double medianMs;
 };
@@ -253,7 +252,8 @@ struct Accuracy {
 std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessContext& context, int frames) {
     const fs::path dir = fs::temp_directory_path() / "sonarsim-bench-closed-form";
     const scene::Scene bed = scene::loadSdfWorld(
-        writeWorld(dir, "bed.sdf", staticModel("bed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>")),
+        writeWorld(dir, "bed.sdf",
+                   staticModel("bed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>")),
         scene::ResourceResolver());
     std::vector<std::pair<double, scene::Scene>> walls;
     for (int k = 0; k < 8; ++k) {
@@ -350,10 +350,10 @@ constexpr double kPing360TargetMs = 1.0;  // end to end, median, 2 CPU cores, ll
 constexpr double kPaperMsisBeamMs = 8.5;  // the seed paper, per MSIS beam, on a GPU
 
 struct Ping360Result {
-    double range;          // m, the beam's max range
-    int samplePeriod;      // 25 ns ticks in the transducer message
+    double range;      // m, the beam's max range
+    int samplePeriod;  // 25 ns ticks in the transducer message
     std::string views;
-    double echoFraction;   // of timed pings whose device_data has a non-zero sample
+    double echoFraction;  // of timed pings whose device_data has a non-zero sample
     Summary stages[5];
 };
 
@@ -386,8 +386,7 @@ Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc
         const heads::Reaction asked = device.handle(p360::message(t));
         if (!asked.ping) throw std::runtime_error("ping360 bench: the head refused the transducer message");
         daemon::StageTimings st;
-        const sonar::SonarFrame frame =
-            pipeline.ping(sonar::headPose(sonarPose, asked.ping->azimuth), 0.0, &st);
+        const sonar::SonarFrame frame = pipeline.ping(sonar::headPose(sonarPose, asked.ping->azimuth), 0.0, &st);
         const auto t0 = Clock::now();
         const heads::Reaction done = device.onFrame(frame);
         const double encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -396,7 +395,8 @@ Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc
         p360::Parser parser(p360::kMaxPayload);
         parser.feed(done.messages[0].data(), done.messages[0].size());
         const auto reply = parser.next();
-        if (!reply || reply->id != p360::id::DeviceData) throw std::runtime_error("ping360 bench: no device_data frame");
+        if (!reply || reply->id != p360::id::DeviceData)
+            throw std::runtime_error("ping360 bench: no device_data frame");
         const std::string data = p360::DeviceData::decode(reply->payload).data;
         echoes += std::any_of(data.begin(), data.end(), [](char c) { return c != 0; });
         samples[0].push_back(st.renderMs);
@@ -428,7 +428,8 @@ std::vector<TermCost> timeAcousticTerms(const daemon::RunConfig& rc, gl::Headles
     off.absorption = false;
     off.tvg = acoustics::Tvg::Off;
     const std::vector<std::pair<std::string, std::function<void(AcousticConfig&)>>> variants{
-        {"defaults (absorption + 20log TVG: they cancel, nothing runs)", [](AcousticConfig& a) { a = AcousticConfig{}; }},
+        {"defaults (absorption + 20log TVG: they cancel, nothing runs)",
+         [](AcousticConfig& a) { a = AcousticConfig{}; }},
         {"every term off (TVG off: one multiply a cell)", [](AcousticConfig&) {}},
         {"+ absorption", [](AcousticConfig& a) { a.absorption = true; }},
         {"+ beam pattern (side lobes to -40 dB)", [](AcousticConfig& a) { a.beamPattern = true; }},
@@ -509,9 +510,18 @@ int main(int argc, char** argv) {
         nlohmann::json j = {
             {"date", date},
             {"machine", {{"cpu", cpuModel()}, {"cores", std::thread::hardware_concurrency()}}},
-            {"gl", {{"backend", info.backend}, {"vendor", info.vendor}, {"renderer", info.renderer}, {"version", info.version}}},
-            {"sonar", {{"config", shownPath(config)}, {"fov_deg", rad2deg(s.fovHorizontal)}, {"aperture_deg", rad2deg(s.apertureVertical)},
-                       {"beams", s.beams}, {"bins", s.bins}, {"max_range", s.maxRange}}},
+            {"gl",
+             {{"backend", info.backend},
+              {"vendor", info.vendor},
+              {"renderer", info.renderer},
+              {"version", info.version}}},
+            {"sonar",
+             {{"config", shownPath(config)},
+              {"fov_deg", rad2deg(s.fovHorizontal)},
+              {"aperture_deg", rad2deg(s.apertureVertical)},
+              {"beams", s.beams},
+              {"bins", s.bins},
+              {"max_range", s.maxRange}}},
             {"frames", frames},
             {"warmup", warmup},
             {"peak_rss_mb", peakRssMb()},
@@ -529,13 +539,15 @@ int main(int argc, char** argv) {
             md << "\n## " << r.name << " (" << r.triangles << " triangles; views " << r.views << ")\n\n"
                << "| stage | median ms | p95 ms | mean ms |\n|---|---|---|---|\n";
             for (int k = 0; k < 4; ++k) {
-                stages[kStages[k]] = {{"median_ms", r.stages[k].median}, {"p95_ms", r.stages[k].p95}, {"mean_ms", r.stages[k].mean}};
+                stages[kStages[k]] = {
+                    {"median_ms", r.stages[k].median}, {"p95_ms", r.stages[k].p95}, {"mean_ms", r.stages[k].mean}};
                 char row[128];
                 std::snprintf(row, sizeof row, "| %s | %.3f | %.3f | %.3f |\n", kStages[k], r.stages[k].median,
                               r.stages[k].p95, r.stages[k].mean);
                 md << row;
             }
-            j["scenes"].push_back({{"name", r.name}, {"triangles", r.triangles}, {"views", r.views}, {"stages", stages}});
+            j["scenes"].push_back(
+                {{"name", r.name}, {"triangles", r.triangles}, {"views", r.views}, {"stages", stages}});
             if (r.name.rfind("Oculus", 0) == 0)
                 md << "\nAt " << std::lround(1000.0 / r.stages[3].median) << " pings a second (median) it "
                    << (1000.0 / r.stages[3].median >= kOculusPromisedHz ? "keeps" : "falls short of") << " the "
@@ -544,10 +556,12 @@ int main(int argc, char** argv) {
         md << "\n## Error against run time (flat seabed 5 m below, sonar 20° down)\n\n"
            << "First-return error: mean |centre of the first bin with energy − exact first return| over all "
               "beams (one bin is "
-           << s.binLength() << " m). Energy error: mean relative error of each beam's total against the "
+           << s.binLength()
+           << " m). Energy error: mean relative error of each beam's total against the "
               "closed form, over beams wholly inside max range. Wall-edge error: a level sonar looks at walls whose "
               "edges stand at 8 bearings across one beam from 15°; the sum of |E − E_exact| over the beams "
-              "at the edge, in beams' worth of wall returns, averaged over the 8 (azimuthal detail, which the seabed cannot show). Timings are for the "
+              "at the edge, in beams' worth of wall returns, averaged over the 8 (azimuthal detail, which the seabed "
+              "cannot show). Timings are for the "
               "seabed frame.\n\n"
            << "| pixel density | views | first-return error m | energy error | wall-edge error, beams | "
               "median end-to-end ms |\n|---|---|---|---|---|---|\n";
@@ -556,10 +570,12 @@ int main(int argc, char** argv) {
             std::snprintf(row, sizeof row, "| %.2f× | %s | %.4f | %.2e | %.3f | %.3f |\n", a.scale, a.views.c_str(),
                           a.firstReturnErrorM, a.energyError, a.wallEdgeErrorBeams, a.medianMs);
             md << row;
-            j["error_vs_time"].push_back({{"pixel_density", a.scale}, {"views", a.views},
+            j["error_vs_time"].push_back({{"pixel_density", a.scale},
+                                          {"views", a.views},
                                           {"first_return_error_m", a.firstReturnErrorM},
                                           {"energy_relative_error", a.energyError},
-                                          {"wall_edge_error_beams", a.wallEdgeErrorBeams}, {"median_ms", a.medianMs}});
+                                          {"wall_edge_error_beams", a.wallEdgeErrorBeams},
+                                          {"median_ms", a.medianMs}});
         }
         md << "\n## Acoustic model terms (demo scene; " << std::max(50, frames / 2)
            << " frames each)\n\nEach row is every term off plus one, except the first and last. The binning "
@@ -575,15 +591,17 @@ int main(int argc, char** argv) {
                                            {"end_to_end_ms", {{"median", t.total.median}, {"p95", t.total.p95}}}});
         }
         md << "\n## Ping360 ping (" << shownPath(msisScene) << ", " << msisWorld.triangles << " triangles)\n\n"
-           << "One ping of an emulated Ping360 as the daemon makes it: a single " << rad2deg(sonar::ping360Config().beamWidth)
-           << "° × " << rad2deg(sonar::ping360Config().apertureVertical)
+           << "One ping of an emulated Ping360 as the daemon makes it: a single "
+           << rad2deg(sonar::ping360Config().beamWidth) << "° × " << rad2deg(sonar::ping360Config().apertureVertical)
            << "° beam of 1200 bins from 0 m, rendered with the head turned by `headPose` 1 gradian per ping from "
               "the sonar at (0, 0, 3), level, then quantised and encoded as `device_data` by `Ping360Head::onFrame` "
               "(the encoding stage). "
            << kPing360Sweeps << " full sweeps of " << kGradians << " pings after " << kPing360Warmup
            << " warm-up. End to end is the pipeline's total plus encoding.\n\n"
-           << "Target: end to end ≤ " << kPing360TargetMs << " ms median on 2 CPU cores with llvmpipe (the seed "
-              "paper took " << kPaperMsisBeamMs << " ms per MSIS beam on a GPU).\n\n"
+           << "Target: end to end ≤ " << kPing360TargetMs
+           << " ms median on 2 CPU cores with llvmpipe (the seed "
+              "paper took "
+           << kPaperMsisBeamMs << " ms per MSIS beam on a GPU).\n\n"
            << "Compute time only: the daemon's realistic timing (motor step, the 2R/c listen, the line rate) is not "
               "included here.\n";
         for (const auto& r : ping360) {
@@ -592,16 +610,21 @@ int main(int argc, char** argv) {
                << "; pings with an echo " << std::lround(100 * r.echoFraction) << "%)\n\n"
                << "| stage | median ms | p95 ms | mean ms |\n|---|---|---|---|\n";
             for (int k = 0; k < 5; ++k) {
-                stages[kPing360Stages[k]] = {{"median_ms", r.stages[k].median}, {"p95_ms", r.stages[k].p95}, {"mean_ms", r.stages[k].mean}};
+                stages[kPing360Stages[k]] = {
+                    {"median_ms", r.stages[k].median}, {"p95_ms", r.stages[k].p95}, {"mean_ms", r.stages[k].mean}};
                 char row[128];
                 std::snprintf(row, sizeof row, "| %s | %.3f | %.3f | %.3f |\n", kPing360Stages[k], r.stages[k].median,
                               r.stages[k].p95, r.stages[k].mean);
                 md << row;
             }
             const bool met = r.stages[4].median <= kPing360TargetMs;
-            md << "\nEnd to end median " << (met ? "meets" : "misses") << " the " << kPing360TargetMs << " ms target.\n";
-            j["ping360"]["ranges"].push_back({{"max_range", r.range}, {"sample_period", r.samplePeriod}, {"views", r.views},
-                                              {"echo_fraction", r.echoFraction}, {"stages", stages},
+            md << "\nEnd to end median " << (met ? "meets" : "misses") << " the " << kPing360TargetMs
+               << " ms target.\n";
+            j["ping360"]["ranges"].push_back({{"max_range", r.range},
+                                              {"sample_period", r.samplePeriod},
+                                              {"views", r.views},
+                                              {"echo_fraction", r.echoFraction},
+                                              {"stages", stages},
                                               {"meets_target", met}});
         }
         j["ping360"]["scene"] = shownPath(msisScene);
@@ -609,11 +632,14 @@ int main(int argc, char** argv) {
         j["ping360"]["sonar_pose"] = {0, 0, 3, 0, 0, 0};
         j["ping360"]["beam"] = {{"width_deg", rad2deg(sonar::ping360Config().beamWidth)},
                                 {"aperture_deg", rad2deg(sonar::ping360Config().apertureVertical)},
-                                {"bins", 1200}, {"min_range", 0.0}};
+                                {"bins", 1200},
+                                {"min_range", 0.0}};
         j["ping360"]["step_gradians"] = 1;
         j["ping360"]["pings"] = kPing360Sweeps * kGradians;
         j["ping360"]["warmup"] = kPing360Warmup;
-        j["ping360"]["target"] = {{"end_to_end_median_ms", kPing360TargetMs}, {"cores", 2}, {"gl", "llvmpipe"},
+        j["ping360"]["target"] = {{"end_to_end_median_ms", kPing360TargetMs},
+                                  {"cores", 2},
+                                  {"gl", "llvmpipe"},
                                   {"paper_ms_per_msis_beam_gpu", kPaperMsisBeamMs}};
         j["ping360"]["note"] = "compute time only: the daemon's motor step, 2R/c listen and line rate are not included";
         fs::create_directories(outDir);

@@ -54,8 +54,11 @@ heads: [{{name: ping360, mount: {{xyz: [0, 0, 0.3]}}, listen: "pty://{link}", ti
 
 def summary(times):
     ordered = sorted(times)
-    return {"median_ms": statistics.median(ordered), "p95_ms": ordered[int(0.95 * len(ordered)) - 1],
-            "mean_ms": statistics.fmean(ordered)}
+    return {
+        "median_ms": statistics.median(ordered),
+        "p95_ms": ordered[int(0.95 * len(ordered)) - 1],
+        "mean_ms": statistics.fmean(ordered),
+    }
 
 
 def main():
@@ -74,10 +77,16 @@ def main():
             results[timing] = summary(times)
     report = {
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-        "machine": {"cpu": cpu_model(), "cores": len(re.findall(r"^processor", Path("/proc/cpuinfo").read_text(), re.M))},
+        "machine": {
+            "cpu": cpu_model(),
+            "cores": len(re.findall(r"^processor", Path("/proc/cpuinfo").read_text(), re.M)),
+        },
         "gl_renderer": renderer,
         "client": "brping 0.2.5 Ping360.transmitAngle over a pty, one gradian a ping",
-        "samples": SAMPLES, "range_m": RANGE, "baud": BAUD, "pings": args.pings,
+        "samples": SAMPLES,
+        "range_m": RANGE,
+        "baud": BAUD,
+        "pings": args.pings,
         "realistic_expected_ms": expected * 1000,
         "timings": results,
     }
@@ -95,10 +104,12 @@ def main():
     ]
     for timing, s in results.items():
         md.append(f"| {timing} | {s['median_ms']:.2f} | {s['p95_ms']:.2f} | {s['mean_ms']:.2f} |")
-    md.append(f"\nRealistic, from the hardware's numbers: motor {MOTOR_PER_GRADIAN * 1000:.1f} ms a gradian + echo "
-              f"{2 * RANGE / SOUND_SPEED * 1000:.1f} ms + the {reply_bytes}-byte reply at {BAUD} baud "
-              f"{reply_bytes * 10 / BAUD * 1000:.1f} ms = {expected * 1000:.1f} ms a ping. Fast is the round trip "
-              "through the client, the pty and the renderer.")
+    md.append(
+        f"\nRealistic, from the hardware's numbers: motor {MOTOR_PER_GRADIAN * 1000:.1f} ms a gradian + echo "
+        f"{2 * RANGE / SOUND_SPEED * 1000:.1f} ms + the {reply_bytes}-byte reply at {BAUD} baud "
+        f"{reply_bytes * 10 / BAUD * 1000:.1f} ms = {expected * 1000:.1f} ms a ping. Fast is the round trip "
+        "through the client, the pty and the renderer."
+    )
     (out / "ping360.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
 

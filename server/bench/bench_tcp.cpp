@@ -2,9 +2,6 @@
 // the loopback, timed from a C++ client. Pose-to-frame latency (a lockstep
 // PingRequest carrying a new pose, until the frame is decoded) against the
 // daemon's own time for that ping, and frames per second streamed.
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +11,8 @@
 #include <iostream>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <sonarsim/client.hpp>
 #include <sonarsim/local_daemon.hpp>
 
@@ -109,8 +108,8 @@ int main(int argc, char** argv) {
                   date, cpu.c_str(), cores, client.info().gl_renderer().c_str(), sonar.beams(), sonar.bins(),
                   sonar.beams() * sonar.bins() * 4 / 1000.0, pings, lat.median, lat.p95, lat.mean, own.median, own.p95,
                   own.mean, over.median, over.p95, over.mean, over.median <= 2.0 ? "met" : "NOT met",
-                  over.p95 <= 2.0 ? "met" : "NOT met", fastFps, std::min(sonar.max_ping_rate(), 1500.0 / (2 * sonar.max_range())),
-                  realtimeFps);
+                  over.p95 <= 2.0 ? "met" : "NOT met", fastFps,
+                  std::min(sonar.max_ping_rate(), 1500.0 / (2 * sonar.max_range())), realtimeFps);
     md << buf;
     std::cout << buf;
     return 0;

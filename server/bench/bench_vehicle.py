@@ -31,10 +31,9 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 sys.path.insert(0, str(ROOT / "clients" / "python"))
 import oculus_wire  # noqa: E402  (the wire as the protocol reference gives it, apart from the daemon's codec)
-from sonarsim import Client  # noqa: E402
-
 from bench_common import cpu_model, free_port  # noqa: E402
 from bench_oculus import read_message  # noqa: E402
+from sonarsim import Client  # noqa: E402
 
 SOUND_SPEED = 1500.0
 FLS_HZ = 15.0  # the demo's: min(max_ping_rate 15, c / 2R = 15)
@@ -72,10 +71,19 @@ class Stream:
         rate = (len(t) - 1) / (t[-1] - t[0]) if len(t) > 1 else 0.0
         promised = 1.0 / self.period if self.period else float("nan")
         worst = max(intervals) / self.period if intervals and self.period else float("nan")
-        p95 = sorted(intervals)[max(0, math.ceil(0.95 * len(intervals)) - 1)] / self.period if intervals else float("nan")
-        return {"stream": self.name, "promised_hz": promised, "pings": len(t), "hz": rate,
-                "rate_error": rate / promised - 1.0 if promised == promised else float("nan"),
-                "p95_interval_periods": p95, "max_interval_periods": worst, "error": self.error}
+        p95 = (
+            sorted(intervals)[max(0, math.ceil(0.95 * len(intervals)) - 1)] / self.period if intervals else float("nan")
+        )
+        return {
+            "stream": self.name,
+            "promised_hz": promised,
+            "pings": len(t),
+            "hz": rate,
+            "rate_error": rate / promised - 1.0 if promised == promised else float("nan"),
+            "p95_interval_periods": p95,
+            "max_interval_periods": worst,
+            "error": self.error,
+        }
 
 
 def guarded(stream, stop, body):
@@ -84,6 +92,7 @@ def guarded(stream, stop, body):
             body(stream, stop)
         except Exception as e:  # noqa: BLE001  (a stream that fails is reported, the others go on)
             stream.error = f"{type(e).__name__}: {e}"
+
     return threading.Thread(target=run, daemon=True)
 
 
@@ -95,6 +104,7 @@ def fls(url):
                 stream.arrivals.append(time.monotonic())
                 if stop.is_set():
                     return
+
     return body
 
 
@@ -109,6 +119,7 @@ def poses(url):
                 stream.arrivals.append(time.monotonic())
                 k += 1
                 time.sleep(max(0.0, start + k / POSE_HZ - time.monotonic()))
+
     return body
 
 
@@ -127,6 +138,7 @@ def ping360(link):
             stream.period = ping360_period(len(m.msg_data))
         p.control_motor_off()
         p.iodev.close()
+
     return body
 
 
@@ -138,18 +150,27 @@ def nmea(port):
                 buffer += s.recv(4096)
                 *lines, buffer = buffer.split(b"\r\n")
                 stream.arrivals.extend(time.monotonic() for line in lines if b"DBT," in line)
+
     return body
 
 
 def oculus(port):
     def body(stream, stop):
         with socket.create_connection(("127.0.0.1", port), timeout=30) as s:
-            s.sendall(oculus_wire.fire(version=2, mode=1, rate=OCULUS_RATE_10HZ,
-                                       flags=oculus_wire.METRES | oculus_wire.SIMPLE, rng=OCULUS_RANGE,
-                                       sound_speed=SOUND_SPEED))
+            s.sendall(
+                oculus_wire.fire(
+                    version=2,
+                    mode=1,
+                    rate=OCULUS_RATE_10HZ,
+                    flags=oculus_wire.METRES | oculus_wire.SIMPLE,
+                    rng=OCULUS_RANGE,
+                    sound_speed=SOUND_SPEED,
+                )
+            )
             while not stop.is_set():
                 if read_message(s) == 0x23:
                     stream.arrivals.append(time.monotonic())
+
     return body
 
 
@@ -163,7 +184,7 @@ def measure(daemon, seconds, warmup_s, workdir):
     link = workdir / "ping360"
     cfg = workdir / "vehicle.yaml"
     demo = (ROOT / "scenes" / "demo_fls" / "sonar.yaml").read_text()
-    sonars = demo[demo.index("sonars:"):]
+    sonars = demo[demo.index("sonars:") :]
     cfg.write_text(f"""
 scene: {ROOT}/scenes/demo_fls/world.sdf
 vehicle_pose: {{xyz: [0, 0, 5]}}
@@ -177,8 +198,7 @@ heads:
   - {{name: oculus, type: oculus, model: m750d, mount: {{xyz: [0.8, 0, 0.2], rpy_deg: [0, 20, 0]}},
      listen: "tcp://127.0.0.1:{oculus_port}", status: ""}}
 """)
-    proc = subprocess.Popen([daemon, "--config", str(cfg)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True)
+    proc = subprocess.Popen([daemon, "--config", str(cfg)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     log, renderer, ready = [], "", threading.Event()
 
     def drain():
@@ -189,18 +209,26 @@ heads:
                 renderer = line.split(":", 1)[1].strip()
             if "(Oculus M750d) on" in line:
                 ready.set()
+
     threading.Thread(target=drain, daemon=True).start()
     try:
         if not ready.wait(60):
             raise RuntimeError("the daemon did not open its heads:\n" + "\n".join(log))
         url = f"tcp://127.0.0.1:{native}"
-        streams = [Stream("FLS, 256 × 500 to 50 m, realtime", 1 / FLS_HZ), Stream("Ping360 on a pty, realistic"),
-                   Stream("NMEA 0183 sounder, TCP", 1 / NMEA_HZ), Stream("Oculus M750d, 256 beams to 20 m",
-                                                                         1 / OCULUS_HZ)]
+        streams = [
+            Stream("FLS, 256 × 500 to 50 m, realtime", 1 / FLS_HZ),
+            Stream("Ping360 on a pty, realistic"),
+            Stream("NMEA 0183 sounder, TCP", 1 / NMEA_HZ),
+            Stream("Oculus M750d, 256 beams to 20 m", 1 / OCULUS_HZ),
+        ]
         pose = Stream("vehicle pose, 50 Hz", 1 / POSE_HZ)
         stop = threading.Event()
-        threads = [guarded(s, stop, b) for s, b in zip(streams + [pose], (fls(url), ping360(link), nmea(nmea_port),
-                                                                          oculus(oculus_port), poses(url)))]
+        threads = [
+            guarded(s, stop, b)
+            for s, b in zip(
+                streams + [pose], (fls(url), ping360(link), nmea(nmea_port), oculus(oculus_port), poses(url))
+            )
+        ]
         for t in threads:
             t.start()
         time.sleep(warmup_s)
@@ -210,9 +238,14 @@ heads:
         stop.set()
         for t in threads:
             t.join(timeout=10)
-        return {"renderer": renderer, "seconds": seconds, "daemon_cores": (cpu1 - cpu0) / (t1 - t0),
-                "streams": [s.summary((t0, t1)) for s in streams], "pose": pose.summary((t0, t1)),
-                "daemon_errors": [line for line in log if "error" in line.lower()]}
+        return {
+            "renderer": renderer,
+            "seconds": seconds,
+            "daemon_cores": (cpu1 - cpu0) / (t1 - t0),
+            "streams": [s.summary((t0, t1)) for s in streams],
+            "pose": pose.summary((t0, t1)),
+            "daemon_errors": [line for line in log if "error" in line.lower()],
+        }
     finally:
         proc.terminate()
         proc.wait(timeout=30)
@@ -223,12 +256,17 @@ def held(s):
 
 
 def table(result):
-    out = ["| stream | promised pings/s | pings/s | rate error | p95 interval, periods | "
-           "longest interval, periods | holds |", "|---|---|---|---|---|---|---|"]
+    out = [
+        "| stream | promised pings/s | pings/s | rate error | p95 interval, periods | "
+        "longest interval, periods | holds |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for s in result["streams"]:
-        out.append(f"| {s['stream']} | {s['promised_hz']:.2f} | {s['hz']:.2f} | {100 * s['rate_error']:+.1f} % | "
-                   f"{s['p95_interval_periods']:.2f} | {s['max_interval_periods']:.2f} | "
-                   f"{'yes' if held(s) else 'no' + (' (' + s['error'] + ')' if s['error'] else '')} |")
+        out.append(
+            f"| {s['stream']} | {s['promised_hz']:.2f} | {s['hz']:.2f} | {100 * s['rate_error']:+.1f} % | "
+            f"{s['p95_interval_periods']:.2f} | {s['max_interval_periods']:.2f} | "
+            f"{'yes' if held(s) else 'no' + (' (' + s['error'] + ')' if s['error'] else '')} |"
+        )
     return out
 
 
@@ -245,12 +283,18 @@ def main():
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     result.update(date=date, cpu=cpu_model())
     (args.out / "vehicle.json").write_text(json.dumps(result, indent=2) + "\n")
-    md = ["# A whole vehicle in one daemon", "", f"- date: {date}", f"- machine: {cpu_model()}, {os.cpu_count()} cores",
-          f"- GL renderer: {result['renderer']}",
-          f"- {args.seconds:g} s counted after {args.warmup:g} s; the vehicle's pose arrives at "
-          f"{result['pose']['hz']:.1f} Hz; the daemon used {result['daemon_cores']:.2f} cores",
-          "- holds: within 2 % of the promised rate, and no interval over two periods (no ping a period late)",
-          f"- the daemon logged {len(result['daemon_errors'])} errors", ""] + table(result)
+    md = [
+        "# A whole vehicle in one daemon",
+        "",
+        f"- date: {date}",
+        f"- machine: {cpu_model()}, {os.cpu_count()} cores",
+        f"- GL renderer: {result['renderer']}",
+        f"- {args.seconds:g} s counted after {args.warmup:g} s; the vehicle's pose arrives at "
+        f"{result['pose']['hz']:.1f} Hz; the daemon used {result['daemon_cores']:.2f} cores",
+        "- holds: within 2 % of the promised rate, and no interval over two periods (no ping a period late)",
+        f"- the daemon logged {len(result['daemon_errors'])} errors",
+        "",
+    ] + table(result)
     (args.out / "vehicle.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
 

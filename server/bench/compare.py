@@ -35,15 +35,21 @@ def build_base(base, work):
     for name in ("bench_fls.cpp", "bench_support.hpp"):
         shutil.copy(ROOT / "server" / "bench" / name, src / "server" / "bench" / name)
     build = src / "build"
-    subprocess.run(["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],
-                   check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        ["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     subprocess.run(["cmake", "--build", str(build), "--target", "sonarsim-bench", "sonarsimd"], check=True)
     return build
 
 
 def bench(build, frames, out):
-    subprocess.run([str(build / "sonarsim-bench"), "--frames", str(frames), "--out", str(out)], check=True,
-                   stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [str(build / "sonarsim-bench"), "--frames", str(frames), "--out", str(out)],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     return json.loads((out / "fls.json").read_text())
 
 
@@ -95,11 +101,23 @@ def rows(before, after):
     for t in after["acoustic_terms"]:
         if t["terms"] in old_terms:
             b, a = old_terms[t["terms"]]["end_to_end_ms"], t["end_to_end_ms"]
-            out.append((f"terms: {t['terms']}", "end_to_end", {"median_ms": b["median"], "p95_ms": b["p95"]},
-                        {"median_ms": a["median"], "p95_ms": a["p95"]}))
+            out.append(
+                (
+                    f"terms: {t['terms']}",
+                    "end_to_end",
+                    {"median_ms": b["median"], "p95_ms": b["p95"]},
+                    {"median_ms": a["median"], "p95_ms": a["p95"]},
+                )
+            )
     for b, a in zip(before["ping360"]["ranges"], after["ping360"]["ranges"]):
-        out.append((f"Ping360 ping to {a['max_range']:g} m", "end_to_end", b["stages"]["end_to_end"],
-                    a["stages"]["end_to_end"]))
+        out.append(
+            (
+                f"Ping360 ping to {a['max_range']:g} m",
+                "end_to_end",
+                b["stages"]["end_to_end"],
+                a["stages"]["end_to_end"],
+            )
+        )
     return out
 
 
@@ -114,8 +132,9 @@ def main():
     ap.add_argument("--out", type=Path, default=ROOT / "reports" / "bench")
     args = ap.parse_args()
     base_build = build_base(args.base, args.work)
-    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                          check=True).stdout.strip()
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+    ).stdout.strip()
     builds = {"after": ROOT / "build", "before": base_build}
     runs = {"after": [], "before": []}
     oculus = {"after": [], "before": []}
@@ -125,45 +144,83 @@ def main():
             for name in ("after", "before") if r % 2 == 0 else ("before", "after"):
                 runs[name].append(bench(builds[name], args.frames, Path(tmp) / f"{name}{r}"))
                 oculus[name].append(bench_oculus.measure(str(builds[name] / "sonarsimd"), args.oculus_seconds))
-                vehicle[name].append(bench_vehicle.measure(str(builds[name] / "sonarsimd"), args.vehicle_seconds,
-                                                           5.0, Path(tmp)))
+                vehicle[name].append(
+                    bench_vehicle.measure(str(builds[name] / "sonarsimd"), args.vehicle_seconds, 5.0, Path(tmp))
+                )
     after, before = combine(runs["after"]), combine(runs["before"])
     oculus_after, oculus_before = combine_oculus(oculus["after"]), combine_oculus(oculus["before"])
     vehicle_after, vehicle_before = combine_vehicle(vehicle["after"]), combine_vehicle(vehicle["before"])
 
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     table = rows(before, after)
-    md = ["# Before and after", "", f"- date: {date}", f"- machine: {cpu_model()}, {after['machine']['cores']} cores",
-          f"- GL: {after['gl']['backend']}, {after['gl']['renderer']}",
-          f"- before: {args.base}; after: {head} (its working tree); the same bench source, "
-          f"{args.frames} frames a scene ({args.frames // 2} for the terrain and the Oculus fan), "
-          f"{args.rounds} rounds in alternating order, each figure the median of the rounds'",
-          f"- peak RSS of `sonarsimd --once` on the demo: {before['daemon_peak_rss_mb']:.1f} MB before, "
-          f"{after['daemon_peak_rss_mb']:.1f} MB after", "",
-          "| workload | stage | before median ms | before p95 | after median ms | after p95 | speed-up |",
-          "|---|---|---|---|---|---|---|"]
+    md = [
+        "# Before and after",
+        "",
+        f"- date: {date}",
+        f"- machine: {cpu_model()}, {after['machine']['cores']} cores",
+        f"- GL: {after['gl']['backend']}, {after['gl']['renderer']}",
+        f"- before: {args.base}; after: {head} (its working tree); the same bench source, "
+        f"{args.frames} frames a scene ({args.frames // 2} for the terrain and the Oculus fan), "
+        f"{args.rounds} rounds in alternating order, each figure the median of the rounds'",
+        f"- peak RSS of `sonarsimd --once` on the demo: {before['daemon_peak_rss_mb']:.1f} MB before, "
+        f"{after['daemon_peak_rss_mb']:.1f} MB after",
+        "",
+        "| workload | stage | before median ms | before p95 | after median ms | after p95 | speed-up |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, stage, b, a in table:
-        md.append(f"| {name} | {stage} | {b['median_ms']:.3f} | {b['p95_ms']:.3f} | {a['median_ms']:.3f} | "
-                  f"{a['p95_ms']:.3f} | {b['median_ms'] / a['median_ms']:.2f}× |")
-    md += ["", "## Oculus M750d head over TCP (one SimpleFire at 40 Hz, 512 beams; the preset's terms)", "",
-           "| range | promised pings/s | before pings/s | before p95 interval, periods | after pings/s | "
-           "after p95 interval, periods |", "|---|---|---|---|---|---|"]
+        md.append(
+            f"| {name} | {stage} | {b['median_ms']:.3f} | {b['p95_ms']:.3f} | {a['median_ms']:.3f} | "
+            f"{a['p95_ms']:.3f} | {b['median_ms'] / a['median_ms']:.2f}× |"
+        )
+    md += [
+        "",
+        "## Oculus M750d head over TCP (one SimpleFire at 40 Hz, 512 beams; the preset's terms)",
+        "",
+        "| range | promised pings/s | before pings/s | before p95 interval, periods | after pings/s | "
+        "after p95 interval, periods |",
+        "|---|---|---|---|---|---|",
+    ]
     for b, a in zip(oculus_before, oculus_after):
-        md.append(f"| {a['range_m']:g} m | {a['promised_hz']:g} | {b['pings_per_s']:.1f} | "
-                  f"{b['p95_interval_periods']:.2f} | {a['pings_per_s']:.1f} | {a['p95_interval_periods']:.2f} |")
-    md += ["", f"## A whole vehicle in one daemon ({args.vehicle_seconds:g} s a round; server/bench/bench_vehicle.py)", "",
-           f"The daemon used {vehicle_before['daemon_cores']:.2f} cores before, {vehicle_after['daemon_cores']:.2f} after. "
-           "Holds: within 2 % of the promised rate, no interval over two periods.", "",
-           "| stream | promised pings/s | before pings/s | before longest interval, periods | after pings/s | "
-           "after longest interval, periods | holds after |", "|---|---|---|---|---|---|---|"]
+        md.append(
+            f"| {a['range_m']:g} m | {a['promised_hz']:g} | {b['pings_per_s']:.1f} | "
+            f"{b['p95_interval_periods']:.2f} | {a['pings_per_s']:.1f} | {a['p95_interval_periods']:.2f} |"
+        )
+    md += [
+        "",
+        f"## A whole vehicle in one daemon ({args.vehicle_seconds:g} s a round; server/bench/bench_vehicle.py)",
+        "",
+        f"The daemon used {vehicle_before['daemon_cores']:.2f} cores before, "
+        f"{vehicle_after['daemon_cores']:.2f} after. "
+        "Holds: within 2 % of the promised rate, no interval over two periods.",
+        "",
+        "| stream | promised pings/s | before pings/s | before longest interval, periods | after pings/s | "
+        "after longest interval, periods | holds after |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for b, a in zip(vehicle_before["streams"], vehicle_after["streams"]):
-        md.append(f"| {a['stream']} | {a['promised_hz']:.2f} | {b['hz']:.2f} | {b['max_interval_periods']:.2f} | "
-                  f"{a['hz']:.2f} | {a['max_interval_periods']:.2f} | {'yes' if bench_vehicle.held(a) else 'no'} |")
+        md.append(
+            f"| {a['stream']} | {a['promised_hz']:.2f} | {b['hz']:.2f} | {b['max_interval_periods']:.2f} | "
+            f"{a['hz']:.2f} | {a['max_interval_periods']:.2f} | {'yes' if bench_vehicle.held(a) else 'no'} |"
+        )
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "compare.json").write_text(json.dumps(
-        {"date": date, "base": args.base, "head": head, "before": before, "after": after,
-         "oculus_before": oculus_before, "oculus_after": oculus_after, "vehicle_before": vehicle_before,
-         "vehicle_after": vehicle_after}, indent=2) + "\n")
+    (args.out / "compare.json").write_text(
+        json.dumps(
+            {
+                "date": date,
+                "base": args.base,
+                "head": head,
+                "before": before,
+                "after": after,
+                "oculus_before": oculus_before,
+                "oculus_after": oculus_after,
+                "vehicle_before": vehicle_before,
+                "vehicle_after": vehicle_after,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     (args.out / "compare.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))
 

@@ -1,19 +1,19 @@
 // The acoustic model's formulas against published values, and its stages
 // against results worked out by hand. MODEL.md (server/src/acoustics) has
 // the equations and their sources.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numeric>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "acoustics/absorption.hpp"
 #include "acoustics/beam_pattern.hpp"
 #include "acoustics/echo_model.hpp"
+#include "acoustics/fast_math.hpp"
 #include "acoustics/material.hpp"
 #include "acoustics/propagation.hpp"
 #include "acoustics/sound_speed.hpp"
-#include "acoustics/fast_math.hpp"
 #include "acoustics/speckle.hpp"
 
 using namespace sonarsim::acoustics;

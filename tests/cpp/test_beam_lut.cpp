@@ -1,8 +1,8 @@
 // Pixel-to-beam mapping and solid-angle weights, against closed forms.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
+
+#include <gtest/gtest.h>
 
 #include "sonar/beam_lut.hpp"
 #include "sonar/view_plan.hpp"
@@ -31,8 +31,8 @@ std::vector<double> solidAnglePerBeam(const sonar::FlsConfig& c) {
 // A beam Δφ wide with true elevations ±θ subtends Δφ · 2 sin θ steradians,
 // whatever its azimuth: the same at the edge beams as at the centre.
 TEST(BeamLut, EachBeamSubtendsItsAnalyticSolidAngle) {
-    const std::tuple<double, double, int> cases[] = {
-        {120, 20, 256}, {1, 1, 1}, {180, 30, 64}, {360, 10, 90}, {90, 60, 1024}, {45, 120, 8}};
+    const std::tuple<double, double, int> cases[] = {{120, 20, 256}, {1, 1, 1},      {180, 30, 64},
+                                                     {360, 10, 90},  {90, 60, 1024}, {45, 120, 8}};
     for (const auto& [fov, aperture, beams] : cases) {
         const auto c = fls(fov, aperture, beams);
         const double expected = c.beamSpacing() * 2 * std::sin(c.apertureVertical / 2);
@@ -83,11 +83,11 @@ TEST(BeamLut, APixelStraddlingTheApertureEdgeKeepsOnlyItsInsidePart) {
     views[0].tanHalfHeight = 1.5 * std::tan(deg2rad(5));
     const auto taps = sonar::buildBeamLut(views[0], c);
     ASSERT_EQ(taps.size(), 3u);
-    EXPECT_NEAR(taps[0].rowWidth, 0.5, 1e-6);   // bottom row: its upper half
+    EXPECT_NEAR(taps[0].rowWidth, 0.5, 1e-6);  // bottom row: its upper half
     EXPECT_NEAR(taps[0].rowCentre, 0.25, 1e-6);
     EXPECT_NEAR(taps[1].rowWidth, 1.0, 1e-6);
     EXPECT_NEAR(taps[1].rowCentre, 0.0, 1e-6);
-    EXPECT_NEAR(taps[2].rowWidth, 0.5, 1e-6);   // top row: its lower half
+    EXPECT_NEAR(taps[2].rowWidth, 0.5, 1e-6);  // top row: its lower half
     EXPECT_NEAR(taps[2].rowCentre, -0.25, 1e-6);
     EXPECT_NEAR(taps[0].solidAngle, taps[2].solidAngle, 1e-12);
 }

@@ -2,13 +2,13 @@
 // worked by hand from the rule in sonar/bottom_detector.hpp: leading edge at
 // half the peak, linear between bin centres; confidence from the peak's
 // height over the median and over any later echo.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "sonar/bottom_detector.hpp"
 
@@ -134,6 +134,4 @@ TEST(BottomDetector, NaNInfinityAndNegativeSamplesCarryNoEcho) {
     EXPECT_FALSE(detectBottom({nan, nan, -1}, {0.5f, 1.5f, 2.5f}));
 }
 
-TEST(BottomDetector, EnergiesAndRangesMustPair) {
-    EXPECT_THROW(detectBottom({1, 0}, {0.5f}), std::invalid_argument);
-}
+TEST(BottomDetector, EnergiesAndRangesMustPair) { EXPECT_THROW(detectBottom({1, 0}, {0.5f}), std::invalid_argument); }

@@ -1,9 +1,8 @@
 // The C++ client against the real daemon over real TCP.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <sonarsim/client.hpp>
 #include <sonarsim/local_daemon.hpp>
 

@@ -1,11 +1,11 @@
 // Stiff and extreme cases (issue 6): each renders on the real renderer and
 // asserts finite, correctly shaped output and the documented behaviour.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "sonar/sample_encoding.hpp"
 #include "test_support.hpp"
@@ -97,19 +97,61 @@ TEST(Extremes, ConfigurationExtremesRenderFinitely) {
         void (*change)(sonar::FlsConfig&);
     };
     const Case cases[] = {
-        {"1 beam, 1 bin", [](sonar::FlsConfig& c) { c.beams = 1; c.bins = 1; }},
-        {"1024 beams, 8192 bins", [](sonar::FlsConfig& c) { c.beams = 1024; c.bins = 8192; }},
-        {"fov 1°", [](sonar::FlsConfig& c) { c.fovHorizontal = deg2rad(1); c.beams = 10; }},
-        {"fov 360°", [](sonar::FlsConfig& c) { c.fovHorizontal = deg2rad(360); c.beams = 360; }},
-        {"0.1° beams", [](sonar::FlsConfig& c) { c.fovHorizontal = deg2rad(10); c.beams = 100; }},
-        {"0.02° beams", [](sonar::FlsConfig& c) { c.fovHorizontal = deg2rad(2); c.beams = 100; }},
-        {"0.1 m range", [](sonar::FlsConfig& c) { c.minRange = 0; c.maxRange = 0.1; c.bins = 10; }},
-        {"1000 m range", [](sonar::FlsConfig& c) { c.maxRange = 1000; c.bins = 8192; }},
-        {"1 kHz", [](sonar::FlsConfig& c) { c.frequency = 1e3; c.acoustics.tvg = acoustics::Tvg::Off; }},
-        {"2 MHz", [](sonar::FlsConfig& c) { c.frequency = 2e6; c.acoustics.tvg = acoustics::Tvg::Off; }},
+        {"1 beam, 1 bin",
+         [](sonar::FlsConfig& c) {
+             c.beams = 1;
+             c.bins = 1;
+         }},
+        {"1024 beams, 8192 bins",
+         [](sonar::FlsConfig& c) {
+             c.beams = 1024;
+             c.bins = 8192;
+         }},
+        {"fov 1°",
+         [](sonar::FlsConfig& c) {
+             c.fovHorizontal = deg2rad(1);
+             c.beams = 10;
+         }},
+        {"fov 360°",
+         [](sonar::FlsConfig& c) {
+             c.fovHorizontal = deg2rad(360);
+             c.beams = 360;
+         }},
+        {"0.1° beams",
+         [](sonar::FlsConfig& c) {
+             c.fovHorizontal = deg2rad(10);
+             c.beams = 100;
+         }},
+        {"0.02° beams",
+         [](sonar::FlsConfig& c) {
+             c.fovHorizontal = deg2rad(2);
+             c.beams = 100;
+         }},
+        {"0.1 m range",
+         [](sonar::FlsConfig& c) {
+             c.minRange = 0;
+             c.maxRange = 0.1;
+             c.bins = 10;
+         }},
+        {"1000 m range",
+         [](sonar::FlsConfig& c) {
+             c.maxRange = 1000;
+             c.bins = 8192;
+         }},
+        {"1 kHz",
+         [](sonar::FlsConfig& c) {
+             c.frequency = 1e3;
+             c.acoustics.tvg = acoustics::Tvg::Off;
+         }},
+        {"2 MHz",
+         [](sonar::FlsConfig& c) {
+             c.frequency = 2e6;
+             c.acoustics.tvg = acoustics::Tvg::Off;
+         }},
         {"+200 dB gain", [](sonar::FlsConfig& c) { c.gainDb = 200; }},
         {"−200 dB gain", [](sonar::FlsConfig& c) { c.gainDb = -200; }},
-        {"every term on", [](sonar::FlsConfig& c) {
+        {"every term on",
+         [](sonar::FlsConfig& c) {
              auto& a = c.acoustics;
              a.beamPattern = a.speckle = true;
              a.pulseLength = 1e-3;
@@ -135,9 +177,9 @@ TEST(Extremes, DegenerateAndZeroAreaTrianglesAreHarmless) {
               "v 10.05 -1 -1\nv 10.05 1 -1\nv 10.05 1 1\nv 10.05 -1 1\n"
               "v 9 0 0\nv 9 0.5 0\nv 9 1 0\n"
               "f 1 2 3\nf 1 3 4\nf 5 5 5\nf 5 6 7\n");
-    const std::string sdf = world(
-        "<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry><mesh><uri>" +
-        (dir.path() / "plate.obj").string() + "</uri></mesh></geometry></visual></link></model>");
+    const std::string sdf =
+        world("<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry><mesh><uri>" +
+              (dir.path() / "plate.obj").string() + "</uri></mesh></geometry></visual></link></model>");
     const sonar::FlsConfig c = squareFls(8, 8, 100, 5, 15);
     const auto r = renderWorld(sdf, c, Pose(), {dir.path()});
     expectFiniteAndShaped(r.frame, c);
@@ -155,7 +197,8 @@ TEST(Extremes, DegenerateAndZeroAreaTrianglesAreHarmless) {
 TEST(Extremes, GrazingIncidenceKeepsTheEchoAndConvergesWithRows) {
     const double h = 0.5, mu = 0.3;
     sonar::FlsConfig c = squareFls(20, 4, 50, 10, 50);  // 0.8 m bins
-    const std::string seabed = world(model("seabed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>", mu));
+    const std::string seabed =
+        world(model("seabed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>", mu));
     const double spacing = c.fovHorizontal / c.beams;
     std::vector<double> exact;
     double exactTotal = 0;
@@ -167,7 +210,8 @@ TEST(Extremes, GrazingIncidenceKeepsTheEchoAndConvergesWithRows) {
     const auto worstBin = [&](const sonar::SonarFrame& f) {
         double worst = 0;
         for (size_t b = 0; b < f.beams(); ++b)
-            for (int k = 0; k < c.bins; ++k) worst = std::max(worst, std::abs(f.data[b * f.bins() + k] / exact[size_t(k)] - 1));
+            for (int k = 0; k < c.bins; ++k)
+                worst = std::max(worst, std::abs(f.data[b * f.bins() + k] / exact[size_t(k)] - 1));
         return worst;
     };
     std::vector<double> worst;
@@ -181,7 +225,7 @@ TEST(Extremes, GrazingIncidenceKeepsTheEchoAndConvergesWithRows) {
         EXPECT_NEAR(total / exactTotal, 1.0, 0.1);
         worst.push_back(worstBin(r.frame));
     }
-    EXPECT_GT(worst[0], 0.5);  // the automatic rows: bins off by more than half
+    EXPECT_GT(worst[0], 0.5);   // the automatic rows: bins off by more than half
     EXPECT_LT(worst[2], 0.05);  // 2048 rows: within 5 %
     EXPECT_LT(worst[2], worst[1]);
     c.renderSize.reset();
@@ -196,7 +240,8 @@ TEST(Extremes, SurfacesNearerThanTheNearPlaneNeitherEchoNorShadow) {
     const sonar::FlsConfig c = squareFls(10, 8, 100, 1, 11);  // near plane at 0.5 m or a little less
     const std::string wall = model("wall", "5.15 0 0 0 0 0", kWall);
     const auto alone = renderWorld(world(wall), c, Pose());
-    const auto screened = renderWorld(world(wall + model("screen", "0.3 0 0 0 0 0", "<box><size>0.01 4 4</size></box>")), c, Pose());
+    const auto screened =
+        renderWorld(world(wall + model("screen", "0.3 0 0 0 0 0", "<box><size>0.01 4 4</size></box>")), c, Pose());
     expectFiniteAndShaped(screened.frame, c);
     EXPECT_EQ(firstLitBin(screened.frame), 40);  // the wall's face at 5.05 m: bin (5.05 − 1) / 0.1
     EXPECT_EQ(screened.frame.data, alone.frame.data);

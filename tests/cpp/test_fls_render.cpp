@@ -1,11 +1,11 @@
 // End-to-end FLS frames on the real renderer (llvmpipe on CPU), checked
 // against geometry worked out by hand.
-#include <gtest/gtest.h>
-
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <numeric>
+
+#include <gtest/gtest.h>
 
 #include "test_support.hpp"
 
@@ -14,7 +14,8 @@ using namespace sonarsim::test;
 
 namespace {
 
-const std::string kSeabed = model("seabed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>", 0.3);
+const std::string kSeabed =
+    model("seabed", "0 0 0 0 0 0", "<plane><normal>0 0 1</normal><size>2000 2000</size></plane>", 0.3);
 
 sonar::FlsConfig demoFls() { return sonar::FlsConfig{}; }  // 120° × 20°, 256 beams, 500 bins, 0.5–50 m
 
@@ -75,8 +76,10 @@ TEST(FlsRender, FlatSeabedReturnsStartAndEndWhereGeometrySays) {
     const auto r = renderWorld(world(kSeabed), c, sonarAt(5, 20));
     expectBedEdges(r.frame, c, 5, deg2rad(20));
     EXPECT_NEAR(firstNonZeroBin(r.frame, 128), binOf(c, 10.0), 1);
-    EXPECT_NEAR(firstNonZeroBin(r.frame, 0), binOf(c, 5 / (std::sin(deg2rad(10)) * std::cos(deg2rad(20)) +
-                                                             std::cos(deg2rad(10)) * std::cos(deg2rad(60 - 120.0 / 256)) * std::sin(deg2rad(20)))), 1);
+    EXPECT_NEAR(firstNonZeroBin(r.frame, 0),
+                binOf(c, 5 / (std::sin(deg2rad(10)) * std::cos(deg2rad(20)) +
+                              std::cos(deg2rad(10)) * std::cos(deg2rad(60 - 120.0 / 256)) * std::sin(deg2rad(20)))),
+                1);
 }
 
 TEST(FlsRender, WideFieldsCoverTheTrueApertureInEveryBeam) {
@@ -103,8 +106,8 @@ TEST(FlsRender, APlaneAtNormalIncidencePutsItsEnergyInTheExpectedBin) {
     c.minRange = 0;
     c.maxRange = 50;
     const double mu = 0.7;
-    const auto r = renderWorld(world(model("wall", "20.15 0 0 0 0 0", "<box><size>0.2 50 50</size></box>", mu)), c,
-                               sonarAt(0, 0));
+    const auto r =
+        renderWorld(world(model("wall", "20.15 0 0 0 0 0", "<box><size>0.2 50 50</size></box>", mu)), c, sonarAt(0, 0));
     const double total = beamEnergy(r.frame, 0);
     EXPECT_GT(r.frame.data[200], 0.99 * total);
     // Σ μ cos ψ dΩ over the beam, with cos ψ = cos θ cos φ for this wall.
@@ -127,7 +130,9 @@ TEST(FlsRender, BeamEdgesMatchTheConfiguredAzimuths) {
                                    "<box><size>1 " + std::to_string(width) + " 60</size></box>", 1.0);
     const auto r = renderWorld(world(wall), c, sonarAt(0, 0));
     const double half = c.apertureVertical / 2;
-    auto expected = [&](double phi0, double phi1) { return (std::sin(phi1) - std::sin(phi0)) * (half + std::sin(2 * half) / 2); };
+    auto expected = [&](double phi0, double phi1) {
+        return (std::sin(phi1) - std::sin(phi0)) * (half + std::sin(2 * half) / 2);
+    };
     for (int b = 0; b < c.beams; ++b) {
         const double lo = -c.fovHorizontal / 2 + b * c.beamSpacing(), hi = lo + c.beamSpacing();
         const double e = beamEnergy(r.frame, static_cast<size_t>(b));
@@ -180,7 +185,8 @@ TEST(FlsRender, ImageRowsAndColumnsKeepTheirTrueDirections) {
     // up and to starboard: catches flipped rows, mirrored columns, wrong yaw.
     sonar::FlsConfig c = demoFls();
     c.apertureVertical = deg2rad(40);
-    const auto r = renderWorld(world(model("box", "15 -4 2.5 0 0 0", "<box><size>1 1 1</size></box>")), c, sonarAt(0, 0));
+    const auto r =
+        renderWorld(world(model("box", "15 -4 2.5 0 0 0", "<box><size>1 1 1</size></box>")), c, sonarAt(0, 0));
     size_t hits = 0;
     for (size_t i = 0; i < r.views.size(); ++i)
         for (int row = 0; row < r.views[i].height; ++row)
@@ -204,7 +210,8 @@ TEST(FlsRender, ManyBinsAndManyBeamsLeaveNoHoles) {
     for (size_t b = 0; b < r.frame.beams(); b += 7) {
         const int first = firstNonZeroBin(r.frame, b), last = lastNonZeroBin(r.frame, b);
         ASSERT_GT(last, first + 1000) << "beam " << b;
-        for (int k = first; k <= last; ++k) ASSERT_GT(r.frame.data[b * r.frame.bins() + k], 0.0f) << "beam " << b << " bin " << k;
+        for (int k = first; k <= last; ++k)
+            ASSERT_GT(r.frame.data[b * r.frame.bins() + k], 0.0f) << "beam " << b << " bin " << k;
     }
 }
 
@@ -236,8 +243,10 @@ TEST(FlsRender, ALargerTargetOfTheSameMaterialReturnsMoreEnergy) {
     // μ · (2/3) π R² / d²: the mean of cos ψ over its disc is 2/3.
     sonar::FlsConfig c = demoFls();
     auto energy = [&](double radius) {
-        const auto r = renderWorld(world(model("ball", "20 0 0 0 0 0", "<sphere><radius>" + std::to_string(radius) + "</radius></sphere>", 0.5)),
-                                   c, sonarAt(0, 0));
+        const auto r =
+            renderWorld(world(model("ball", "20 0 0 0 0 0",
+                                    "<sphere><radius>" + std::to_string(radius) + "</radius></sphere>", 0.5)),
+                        c, sonarAt(0, 0));
         double e = 0;
         for (float v : r.frame.data) e += v;
         return e;
@@ -264,8 +273,10 @@ TEST(FlsRender, FramesAreByteIdenticalWhateverTheNumberOfBinningThreads) {
     a.pulseLength = 200e-6;
     a.noiseFloorDb = -90.0;
     a.gainNoiseDb = 1.0;
-    const auto r = renderWorld(world(kSeabed + model("post", "12 -2 0 0 0 0", "<cylinder><radius>0.3</radius><length>4</length></cylinder>", 0.9)),
-                               c, sonarAt(5, 20));
+    const auto r =
+        renderWorld(world(kSeabed + model("post", "12 -2 0 0 0 0",
+                                          "<cylinder><radius>0.3</radius><length>4</length></cylinder>", 0.9)),
+                    c, sonarAt(5, 20));
     std::vector<float> first;
     for (std::size_t threads : {1u, 2u, 3u, 7u}) {
         sonar::ForwardLookingSonar sonar(c, r.surfaces, threads);
@@ -329,7 +340,7 @@ double seedBinAt10m(double size, double reflectivity, bool absorption) {
 TEST(SeedFormula, ABinIsTheMeanSigmoidOfItsPixelsWhateverTheTargetsSize) {
     // sigmoid(x) = 1 / (1 + e^{−18 (x − 2/3)}); intensity = |cos ψ| · reflectance.
     EXPECT_NEAR(seedBinAt10m(0.4, 1.0, false), 1.0 / (1.0 + std::exp(-18.0 / 3.0)), 2e-4);  // 0.99753
-    EXPECT_NEAR(seedBinAt10m(0.4, 0.5, false), 1.0 / (1.0 + std::exp(3.0)), 1e-3);           // 0.04743
+    EXPECT_NEAR(seedBinAt10m(0.4, 0.5, false), 1.0 / (1.0 + std::exp(3.0)), 1e-3);          // 0.04743
     // The seed's defect (e): the mean throws the area away, so a plate of 4× the area is no brighter.
     EXPECT_NEAR(seedBinAt10m(0.2, 1.0, false), seedBinAt10m(0.4, 1.0, false), 2e-4);
     // Its absorption: Ainslie–McColm at 300 kHz, 25 °C, no salt, pH 8: 0.00201 Np/m (docs/seed-method.md §5),

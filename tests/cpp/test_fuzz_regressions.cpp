@@ -2,11 +2,11 @@
 // tests/fuzz/regressions/<target>/), replayed through the fuzz targets' own
 // entry points, built without clang: bad bytes get only the decoder's
 // documented refusal, never another exception or a broken invariant.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "../fuzz/targets.hpp"
 
@@ -20,9 +20,12 @@ struct Target {
 };
 
 const Target kTargets[] = {
-    {"native_framing", sonarsim::fuzz::nativeFraming}, {"ping_protocol", sonarsim::fuzz::pingProtocol},
-    {"ping360_head", sonarsim::fuzz::ping360Head},     {"ping1d_head", sonarsim::fuzz::ping1dHead},
-    {"oculus", sonarsim::fuzz::oculus},                {"run_config", sonarsim::fuzz::runConfig},
+    {"native_framing", sonarsim::fuzz::nativeFraming},
+    {"ping_protocol", sonarsim::fuzz::pingProtocol},
+    {"ping360_head", sonarsim::fuzz::ping360Head},
+    {"ping1d_head", sonarsim::fuzz::ping1dHead},
+    {"oculus", sonarsim::fuzz::oculus},
+    {"run_config", sonarsim::fuzz::runConfig},
     {"sdf_world", sonarsim::fuzz::sdfWorld},
 };
 

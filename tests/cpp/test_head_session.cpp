@@ -2,10 +2,10 @@
 // that wait for their echo, pings superseded while they wait, and a line
 // that does not keep up. A scripted head stands in for a device (the
 // session's logic, not a protocol, is under test) on a real socket pair.
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "daemon/head_session.hpp"
 
@@ -49,8 +49,8 @@ struct Rig {
     explicit Rig(daemon::HeadTiming timing) {
         asio::local::stream_protocol::socket device(io);
         asio::local::connect_pair(host, device);
-        auto channel = std::make_unique<io::AsioChannel<asio::local::stream_protocol::socket>>(
-            std::move(device), "socketpair", true);
+        auto channel = std::make_unique<io::AsioChannel<asio::local::stream_protocol::socket>>(std::move(device),
+                                                                                               "socketpair", true);
         session = std::make_shared<daemon::HeadSession>(
             1, std::move(channel), std::make_unique<ScriptedHead>(), timing,
             [this](std::uint64_t, std::uint64_t order, const sonar::FlsConfig& fan, double) {
@@ -112,7 +112,7 @@ TEST(HeadSession, APingSupersededWhileItsReplyWaitsIsNotOrderedAgain) {
     Rig rig(echoTiming());
     rig.hostSends(std::string(1, char(30)));
     rig.runUntilAsked(1);
-    rig.render(1, 300);  // its reply, and the 1 m ping that comes with it, wait for the echo
+    rig.render(1, 300);                       // its reply, and the 1 m ping that comes with it, wait for the echo
     rig.hostSends(std::string(1, char(45)));  // meanwhile the host asks for a ping of 450 m
     rig.runFor(std::chrono::milliseconds(600));
     // Both replies reach the host; the reply's 1 m ping was superseded by the 450 m one.
@@ -125,7 +125,7 @@ TEST(HeadSession, RepliesWaitingTogetherAreAllSentInOrder) {
     Rig rig(echoTiming());
     rig.hostSends(std::string(1, char(30)));
     rig.runUntilAsked(1);
-    rig.render(1, 300);  // due when its echo is back, 400 ms after its ping
+    rig.render(1, 300);                      // due when its echo is back, 400 ms after its ping
     rig.hostSends(std::string(1, char(3)));  // a 30 m ping: its echo is back 40 ms after it starts
     rig.runUntilAsked(2);
     rig.render(2, 30);  // due before the first; neither is lost to the other

@@ -1,6 +1,5 @@
 // Large meshes are split into tiles without losing or moving a triangle.
 #include <gtest/gtest.h>
-
 #include <osg/Geode>
 #include <osg/Geometry>
 

@@ -1,11 +1,11 @@
 // The mechanical scanning sonar: its config, the head's scan schedule
 // (angles and times worked out by hand), and a 360° scan of the demo_msis
 // grid of posts on the real renderer, checked against the post positions.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "sonar/msis_config.hpp"
 #include "sonar/presets.hpp"
@@ -71,25 +71,30 @@ TEST(MsisConfig, Ping360PresetIsValidAndStepsOneGradian) {
 }
 
 TEST(MsisConfig, ValidationNamesTheFieldAsInYaml) {
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.beamWidth = 0; }), "beam_width_deg: must be within [0.1, 90] degrees, got 0");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.beamWidth = 0; }),
+              "beam_width_deg: must be within [0.1, 90] degrees, got 0");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.apertureVertical = deg2rad(130); }),
               "aperture_deg: must be within (0, 120] degrees, got 130");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.bins = 0; }), "bins: must be within [1, 16384], got 0");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.minRange = -1; }), "min_range: must be a finite range >= 0 m, got -1");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxRange = 0.2; }),
               "max_range: must be greater than min_range and at most 1000 m, got 0.2");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.soundSpeed = 340; }), "sound_speed: must be within [1300, 1800] m/s, got 340");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.soundSpeed = 340; }),
+              "sound_speed: must be within [1300, 1800] m/s, got 340");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.frequency = 10; }), "frequency: must be within [1e3, 1e7] Hz, got 10");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = 0; }), "step_deg: must be within (0, 90] degrees, got 0");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = deg2rad(100); }), "step_deg: must be within (0, 90] degrees, got 100");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = deg2rad(100); }),
+              "step_deg: must be within (0, 90] degrees, got 100");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = deg2rad(200); }),
               "sector_start_deg: must be within [-180, 180] degrees, got 200");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = c.sectorStop = deg2rad(-90); }),
               "sector_stop_deg: must be within (sector_start_deg, sector_start_deg + 360] degrees, got -90");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = 0, c.sectorStop = deg2rad(361); }),
               "sector_stop_deg: must be within (sector_start_deg, sector_start_deg + 360] degrees, got 361");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.motorStepTime = -0.5; }), "motor_step_time: must be within [0, 10] s, got -0.5");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxPingRate = 0; }), "max_ping_rate: must be within [0.001, 1000] Hz, got 0");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.motorStepTime = -0.5; }),
+              "motor_step_time: must be within [0, 10] s, got -0.5");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxPingRate = 0; }),
+              "max_ping_rate: must be within [0.001, 1000] Hz, got 0");
     // A sector through the stern (170° → 190°) is valid.
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.sectorStart = deg2rad(170), c.sectorStop = deg2rad(190); }), "");
     MsisConfig bad;
@@ -338,7 +343,8 @@ TEST(MsisRender, A360ScanFindsEachNearPostAtItsRangeAndBearing) {
     const auto pingNearest = [&](double bearing) {
         std::uint64_t best = 0;
         for (std::uint64_t k = 1; k < n; ++k)
-            if (std::abs(sonar::wrapAzimuth(azimuth[k] - bearing)) < std::abs(sonar::wrapAzimuth(azimuth[best] - bearing)))
+            if (std::abs(sonar::wrapAzimuth(azimuth[k] - bearing)) <
+                std::abs(sonar::wrapAzimuth(azimuth[best] - bearing)))
                 best = k;
         return best;
     };

@@ -1,11 +1,11 @@
 // The native head's pure codec, the listen URLs, and the CRC's two paths.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "heads/native/native_codec.hpp"
 #include "io/endpoint.hpp"
@@ -35,7 +35,7 @@ TEST(NativeHead, QuantisesEnergyOnTheDbWindow) {
     const std::vector<float> energy{0.0f, 1e-5f, 1e-12f, 1.0f, -1.0f};
     const std::string u8 = sonar::encodeSamples(energy, sonar::SampleType::U8, -100, -20);
     ASSERT_EQ(u8.size(), 5u);
-    EXPECT_EQ(std::uint8_t(u8[0]), 0);    // no echo
+    EXPECT_EQ(std::uint8_t(u8[0]), 0);  // no echo
     EXPECT_EQ(std::uint8_t(u8[1]), 159);
     EXPECT_EQ(std::uint8_t(u8[2]), 0);    // below the window
     EXPECT_EQ(std::uint8_t(u8[3]), 255);  // above it
@@ -67,8 +67,12 @@ TEST(NativeHead, LongU8FramesQuantiseAsTheDefinitionSaysEverySample) {
     // magnitude, on each code's boundary and a few floats either side, and on
     // windows narrower than the table's buckets and wider than the floats.
     for (const auto& [dbMin, dbMax] : {std::pair{-100.0, -20.0}, {-60.0, -55.0}, {-300.0, 100.0}}) {
-        std::vector<float> energy{0.0f, -0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
-                                  std::numeric_limits<float>::infinity(), std::numeric_limits<float>::denorm_min(),
+        std::vector<float> energy{0.0f,
+                                  -0.0f,
+                                  -1.0f,
+                                  std::numeric_limits<float>::quiet_NaN(),
+                                  std::numeric_limits<float>::infinity(),
+                                  std::numeric_limits<float>::denorm_min(),
                                   std::numeric_limits<float>::max()};
         std::mt19937 random(7);
         std::uniform_int_distribution<std::uint32_t> bits(0, 0x7F7FFFFFu);
@@ -215,8 +219,9 @@ TEST(NativeHead, AnMsisConfigCarriesItsScanAndKeepsOneBeam) {
               "beams: an msis has one beam, got 2");
     update.Clear();
     update.set_sector_stop(10.0);
-    EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG).rfind("sector_stop_deg:", 0),
-              0u);
+    EXPECT_EQ(
+        invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG).rfind("sector_stop_deg:", 0),
+        0u);
     update.Clear();
     update.set_type(v1::SONAR_TYPE_FLS);
     EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG),

@@ -2,10 +2,10 @@
 // docs/device-protocols.md §4.3 (checked against pynmea2 1.19.0 there), checksums
 // XORed independently (Python's functools.reduce over the body), the unit
 // conversions, and the head's stream.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "heads/nmea0183/depth_sounder_head.hpp"
 #include "heads/nmea0183/nmea_sentences.hpp"

@@ -1,13 +1,13 @@
 // The Oculus M-series codec and head: byte layouts built by hand from
 // docs/device-protocols.md §2, the stream parser's resync, and what the head
 // pings and answers for each fire.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "heads/oculus/oculus_head.hpp"
 #include "heads/oculus/oculus_messages.hpp"
@@ -411,9 +411,9 @@ TEST(OculusStatus, DatagramOfEachModel) {
     EXPECT_EQ(m750.substr(0, 2), "\x53\x4F");
     EXPECT_EQ(u32At(m750, 10), 126u);
     EXPECT_EQ(u32At(m750, 16), kDeviceId);
-    EXPECT_EQ(u16At(m750, 20), 1);     // imaging sonar
-    EXPECT_EQ(u16At(m750, 22), 1032);  // partNumberM750d
-    EXPECT_EQ(u32At(m750, 24), 3u);    // MainRun
+    EXPECT_EQ(u16At(m750, 20), 1);                                      // imaging sonar
+    EXPECT_EQ(u16At(m750, 22), 1032);                                   // partNumberM750d
+    EXPECT_EQ(u32At(m750, 24), 3u);                                     // MainRun
     EXPECT_EQ(m750.substr(52, 4), std::string("\x7F\x00\x00\x01", 4));  // socket.inet_aton("127.0.0.1")
     const std::string m1200 = statusDatagram(Model::M1200d, "10.1.200.255");
     EXPECT_EQ(u16At(m1200, 22), 1042);  // partNumberM1200d
@@ -557,33 +557,33 @@ TEST(OculusHead, TheFanIsThePresetWithWhatTheFireAsks) {
     OculusHead head(Model::M750d);
     const PingOrder o = orderOf(head, fireBytes(1, 1, 0, kMetres | flag::Beams512, 30.0, 75.0, 1480.0, 20.0));
     const sonar::FlsConfig& f = o.fan;
-    EXPECT_EQ(f.frequency, 750e3);                          // oculus_m750d_lf
+    EXPECT_EQ(f.frequency, 750e3);  // oculus_m750d_lf
     EXPECT_NEAR(rad2deg(f.fovHorizontal), 130.0, 1e-9);
     EXPECT_NEAR(rad2deg(f.beamWidth()), 1.0, 1e-9);
-    EXPECT_EQ(f.beams, 512);                                // flags bit 6
+    EXPECT_EQ(f.beams, 512);  // flags bit 6
     EXPECT_EQ(f.minRange, 0.0);
-    EXPECT_EQ(f.maxRange, 30.0);                            // metres
-    EXPECT_EQ(f.bins, 1000);                                // 30 m / 5 mm = 6000, capped at 1000
+    EXPECT_EQ(f.maxRange, 30.0);  // metres
+    EXPECT_EQ(f.bins, 1000);      // 30 m / 5 mm = 6000, capped at 1000
     EXPECT_EQ(f.soundSpeed, 1480.0);
-    EXPECT_NEAR(f.gainDb, 10.0, 1e-12);                     // 0.4 dB/% · (75 − 50)
+    EXPECT_NEAR(f.gainDb, 10.0, 1e-12);  // 0.4 dB/% · (75 − 50)
     EXPECT_EQ(f.acoustics.water.salinity, 20.0);
     EXPECT_EQ(o.azimuth, 0.0);
     EXPECT_EQ(o.delay, 0.0);
-    EXPECT_DOUBLE_EQ(o.interval, 0.1);                      // normal: 10 Hz
+    EXPECT_DOUBLE_EQ(o.interval, 0.1);  // normal: 10 Hz
 
     OculusHead hf(Model::M1200d);
     const PingOrder h = orderOf(hf, fireBytes(2, 2, 2, kMetres, 2.0, 0.0));
-    EXPECT_EQ(h.fan.frequency, 2.1e6);                      // oculus_m1200d_hf
+    EXPECT_EQ(h.fan.frequency, 2.1e6);  // oculus_m1200d_hf
     EXPECT_EQ(h.fan.beams, 256);
     EXPECT_EQ(h.fan.maxRange, 2.0);
-    EXPECT_EQ(h.fan.bins, 400);                             // 2 m / 5 mm
+    EXPECT_EQ(h.fan.bins, 400);  // 2 m / 5 mm
     EXPECT_NEAR(h.fan.gainDb, -20.0, 1e-12);
 }
 
 TEST(OculusHead, RangeInPercentIsOfTheModesLongest) {
     OculusHead head(Model::M750d);
-    EXPECT_EQ(orderOf(head, fireBytes(1, 1, 0, flag::SimpleReturn, 25.0)).fan.maxRange, 30.0);   // of 120 m
-    EXPECT_EQ(orderOf(head, fireBytes(1, 2, 0, flag::SimpleReturn, 50.0)).fan.maxRange, 20.0);   // of 40 m
+    EXPECT_EQ(orderOf(head, fireBytes(1, 1, 0, flag::SimpleReturn, 25.0)).fan.maxRange, 30.0);  // of 120 m
+    EXPECT_EQ(orderOf(head, fireBytes(1, 2, 0, flag::SimpleReturn, 50.0)).fan.maxRange, 20.0);  // of 40 m
     OculusHead m1200(Model::M1200d);
     EXPECT_EQ(orderOf(m1200, fireBytes(1, 1, 0, flag::SimpleReturn, 100.0)).fan.maxRange, 40.0);
     EXPECT_EQ(orderOf(m1200, fireBytes(1, 2, 0, flag::SimpleReturn, 10.0)).fan.maxRange, 1.0);  // of 10 m
@@ -626,7 +626,7 @@ TEST(OculusHead, AnswersInTheVersionOfTheFire) {
         EXPECT_EQ(p.version, version == 2 ? Version::V2 : Version::V1);
         EXPECT_EQ(p.head.msgId, id::SimplePingResult);
         EXPECT_EQ(p.head.srcDeviceId, kDeviceId);
-        EXPECT_EQ(p.head.dstDeviceId, 0);   // the fire's srcDeviceId
+        EXPECT_EQ(p.head.dstDeviceId, 0);  // the fire's srcDeviceId
         EXPECT_EQ(p.fire.range, 10.0);
         EXPECT_EQ(p.fire.masterMode, 1);
         EXPECT_EQ(p.frequency, 750e3);
@@ -648,10 +648,10 @@ TEST(OculusHead, EightBitCodesSpanTheWindowInRows) {
     ASSERT_EQ(o.fan.bins, 200);
     // Preset window −100..−20 dB: −40 dB is 60/80 · 255 = 191.25 → 191.
     const auto energy = [](int b, int k) -> float {
-        if (b == 3 && k == 0) return 1e-4f;   // −40 dB
-        if (b == 4 && k == 0) return 1e-1f;   // −10 dB: above the window
-        if (b == 5 && k == 0) return 1e-11f;  // −110 dB: below
-        if (b == 0 && k == 7) return 1e-2f;   // −20 dB: the top
+        if (b == 3 && k == 0) return 1e-4f;                  // −40 dB
+        if (b == 4 && k == 0) return 1e-1f;                  // −10 dB: above the window
+        if (b == 5 && k == 0) return 1e-11f;                 // −110 dB: below
+        if (b == 0 && k == 7) return 1e-2f;                  // −20 dB: the top
         if (b == 255 && k == 199) return float(1e-6 * kDb);  // −59 dB: 41/80 · 255 = 130.69 → 131
         return 0.0f;
     };
@@ -772,14 +772,14 @@ TEST(OculusHead, ARepeatedFireLeavesThePingsRunningButItsFlagsApply) {
 TEST(OculusHead, AbsurdFiresAreRefusedAndThePingsGoOn) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const std::vector<std::string> bad = {
-        fireBytes(1, 0, 0, kMetres, 5.0),                      // masterMode 0: flexi, not for third parties
+        fireBytes(1, 0, 0, kMetres, 5.0),  // masterMode 0: flexi, not for third parties
         fireBytes(1, 3, 0, kMetres, 5.0),
-        fireBytes(1, 1, 6, kMetres, 5.0),                      // no pingRate 6
+        fireBytes(1, 1, 6, kMetres, 5.0),  // no pingRate 6
         fireBytes(1, 1, 0, kMetres, nan),
         fireBytes(1, 1, 0, kMetres, 0.0),
         fireBytes(1, 1, 0, kMetres, -3.0),
         fireBytes(1, 1, 0, kMetres, 1e4),
-        fireBytes(1, 1, 0, flag::SimpleReturn, 150.0),         // 150 %
+        fireBytes(1, 1, 0, flag::SimpleReturn, 150.0),  // 150 %
         fireBytes(1, 1, 0, kMetres, 5.0, -1.0),
         fireBytes(1, 1, 0, kMetres, 5.0, 101.0),
         fireBytes(1, 1, 0, kMetres, 5.0, nan),

@@ -1,12 +1,12 @@
 // The parallel room: the worker pool that shares a ping's binning, and the
 // ordered stage that bins one ping while the render thread renders the next.
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "parallel/ordered_stage.hpp"
 #include "parallel/worker_pool.hpp"
@@ -23,7 +23,8 @@ TEST(WorkerPool, RunsEveryShareOnceAndRethrows) {
     EXPECT_EQ(covered, std::vector<int>(10, 1));
     EXPECT_THROW(pool.run([](std::size_t s) {
         if (s == 2) throw std::runtime_error("share 2");
-    }), std::runtime_error);
+    }),
+                 std::runtime_error);
     pool.run([&](std::size_t s) { ++ran[s]; });  // still serves after a failure
     EXPECT_EQ(ran, (std::vector<int>{51, 51, 51}));
 }

@@ -2,10 +2,10 @@
 // §1.1/§1.5 (checksums summed by hand), legacy and general requests,
 // measurements from rendered-like frames, the continuous stream, each set_*
 // range check, auto range, and resync after junk.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "head_bytes.hpp"
 #include "heads/ping1d/ping1d_head.hpp"
@@ -201,7 +201,7 @@ TEST(Ping1D, ADistanceRequestPingsAndTheFrameAnswersIt) {
 
 TEST(Ping1D, AProfileCarriesTwoHundredStrengths) {
     Ping1DHead head = makeHead();
-    head.receive(frame(1003, hex("00")));  // manual: the range stays
+    head.receive(frame(1003, hex("00")));                                   // manual: the range stays
     const Reaction r = head.receive(hex("42 52 00 00 14 05 00 00 ad 00"));  // legacy profile, by hand
     ASSERT_TRUE(r.ping);
     const auto p = replyAs<Profile>(head.onFrame(stepFrame(*r.ping, 40)));
@@ -249,7 +249,7 @@ TEST(Ping1D, ContinuousStartStreamsAtThePingIntervalUntilStopped) {
     Ping1DHead head = makeHead();
     expectAck(head.receive(frame(1004, u16le(250))), 1004);
     const Reaction start = head.receive(hex("42 52 02 00 78 05 00 00 14 05 2c 01"));  // continuous_start(1300)
-    EXPECT_TRUE(start.messages.empty());  // the stream is the answer
+    EXPECT_TRUE(start.messages.empty());                                              // the stream is the answer
     ASSERT_TRUE(start.ping);
     EXPECT_DOUBLE_EQ(start.ping->interval, 0.25);
     EXPECT_EQ(head.streaming(), std::optional<std::uint16_t>(1300));
@@ -382,8 +382,8 @@ TEST(Ping1D, ItResyncsAfterJunkBadChecksumsAndOversizedLengths) {
     badSum.back() ^= 0x01;
     const std::string oversized = hex("42 52 ff ff ba 04 00 00");  // 65535 bytes announced, over profile's 226
     const std::string truncated = frame(1001, u32le(0) + u32le(2000)).substr(0, 9);
-    const std::string bytes = std::string("UUUU\0\xff junk B", 13) + badSum + oversized + truncated + frame(1210) +
-                              frame(1201);
+    const std::string bytes =
+        std::string("UUUU\0\xff junk B", 13) + badSum + oversized + truncated + frame(1210) + frame(1201);
     // Fed a byte at a time: the answers to the two good requests only.
     std::vector<std::uint16_t> ids;
     for (const char c : bytes)

@@ -1,9 +1,9 @@
 // The Ping protocol codec and the Ping360 head: captured brping bytes,
 // parser resync, and the head's replies, sweep and refusals.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "head_bytes.hpp"
 #include "heads/ping360/ping360_head.hpp"

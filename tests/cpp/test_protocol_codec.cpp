@@ -1,10 +1,5 @@
 // The C++ codec (sonarsim_protocol/framing) against the golden vectors of
 // protocol/vectors, which the Python codec generates.
-#include <gtest/gtest.h>
-
-#include <google/protobuf/text_format.h>
-#include <google/protobuf/util/message_differencer.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +9,10 @@
 #include <string>
 #include <variant>
 #include <vector>
+
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include "sonarsim_protocol/framing.hpp"
 
@@ -80,10 +79,10 @@ std::string firstDifference(const std::string& a, const std::string& b) {
            std::to_string(at) + ": " + hex(a) + "vs " + hex(b);
 }
 
-#define EXPECT_BYTES_EQ(a, b)                                  \
-    do {                                                       \
-        const std::string a_ = (a), b_ = (b);                  \
-        EXPECT_TRUE(a_ == b_) << firstDifference(a_, b_);      \
+#define EXPECT_BYTES_EQ(a, b)                             \
+    do {                                                  \
+        const std::string a_ = (a), b_ = (b);             \
+        EXPECT_TRUE(a_ == b_) << firstDifference(a_, b_); \
     } while (0)
 
 bool equals(const v1::Envelope& a, const v1::Envelope& b) {
@@ -165,7 +164,8 @@ TEST(ProtocolVectors, DecodeMatchesText) {
         EXPECT_EQ(decoder.pending(), 0u);
         const v1::Envelope expected = loadText(name);
         EXPECT_TRUE(equals(protocol::parseEnvelope(*payload), expected));
-        EXPECT_TRUE(equals(protocol::parseEnvelope(protocol::checkFrame(frame, protocol::kServerMaxPayload)), expected));
+        EXPECT_TRUE(
+            equals(protocol::parseEnvelope(protocol::checkFrame(frame, protocol::kServerMaxPayload)), expected));
     }
 }
 
@@ -262,7 +262,12 @@ TEST(ProtocolCrc, CheckValue) {
 
 TEST(ProtocolEnvelope, BytesByHand) {
     // Envelope{request_id: 7, get_config{sonar: "fls"}}: tag = field << 3 | wire type.
-    const std::string expected("\x08\x07" "\x62\x05" "\x0a\x03" "fls", 9);
+    const std::string expected(
+        "\x08\x07"
+        "\x62\x05"
+        "\x0a\x03"
+        "fls",
+        9);
     v1::Envelope message;
     message.set_request_id(7);
     message.mutable_get_config()->set_sonar("fls");

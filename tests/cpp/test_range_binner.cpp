@@ -1,10 +1,10 @@
 // Energy-consistent range binning.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include <gtest/gtest.h>
 
 #include "sonar/range_binner.hpp"
 
@@ -231,7 +231,8 @@ TEST(RangeBinner, ATrapezoidsBinsAreItsExactIntegralsAndEndCleanly) {
                 };
                 for (int k = 0; k < 64; ++k) {
                     const double exact = below(k + 1.0) - below(k);
-                    EXPECT_NEAR(out[size_t(k)], exact, 1e-9 + 1e-5 * exact) << x0 << " " << width << " " << rampShare << " bin " << k;
+                    EXPECT_NEAR(out[size_t(k)], exact, 1e-9 + 1e-5 * exact)
+                        << x0 << " " << width << " " << rampShare << " bin " << k;
                     if (k > x1) {
                         EXPECT_EQ(out[size_t(k)], 0.0f) << x0 << " " << width << " " << rampShare << " bin " << k;
                     }

@@ -1,8 +1,8 @@
 // Config validation: every bad field is refused with its name.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "daemon/run_config.hpp"
 #include "test_support.hpp"
@@ -26,7 +26,10 @@ TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
         {[](auto& c) { c.fovHorizontal = deg2rad(400); }, "fov_deg:"},
         {[](auto& c) { c.apertureVertical = 0; }, "aperture_deg:"},
         {[](auto& c) { c.soundSpeed = 340; }, "sound_speed:"},
-        {[](auto& c) { c.renderSize = sonar::RenderSize{0, 10}; }, "render_size:"},
+        {[](auto& c) {
+             c.renderSize = sonar::RenderSize{0, 10};
+         },
+         "render_size:"},
         {[](auto& c) { c.frequency = 0; }, "frequency: must be within [1e3, 1e7] Hz, got 0"},
         {[](auto& c) { c.gainDb = NAN; }, "gain_db: must be within [-200, 200] dB"},
         {[](auto& c) { c.maxPingRate = 0; }, "max_ping_rate: must be within [0.001, 1000] Hz, got 0"},
@@ -67,8 +70,10 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     EXPECT_EQ(yamlError("scene: [a, b]\n").rfind("FILE: scene: expected a string", 0), 0u);
     EXPECT_EQ(yamlError("gl: vulkan\n").rfind("FILE: gl: unknown backend 'vulkan'", 0), 0u);
     EXPECT_EQ(yamlError("sonars: [{type: sbes}]\n"), "FILE: sonars[0].type: expected fls, msis or sss, got 'sbes'");
-    EXPECT_EQ(yamlError("sonars: [{mount: {xyz: [1, 2]}}]\n"), "FILE: sonars[0].mount.xyz: expected a list of 3 numbers");
-    EXPECT_EQ(yamlError("sonars: [{dtype: f64}]\n"), "FILE: sonars[0].dtype: expected f32, u16, u8 or f32_db, got 'f64'");
+    EXPECT_EQ(yamlError("sonars: [{mount: {xyz: [1, 2]}}]\n"),
+              "FILE: sonars[0].mount.xyz: expected a list of 3 numbers");
+    EXPECT_EQ(yamlError("sonars: [{dtype: f64}]\n"),
+              "FILE: sonars[0].dtype: expected f32, u16, u8 or f32_db, got 'f64'");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{name: a}, {name: a}]\n"),
               "sonars[1].name: 'a' is already the name of sonars[0]");
     EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://0.0.0.0:4750\n"),
@@ -86,9 +91,11 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
               "heads[0].listen: tcp://127.0.0.1:1: a Ping360 is served on udp://, serial:// or pty://");
     EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: ping720, listen: udp://127.0.0.1:1}]\n"),
               "FILE: heads[0].type: expected ping360, ping1d, oculus or nmea0183, got 'ping720'");
-    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{}]\n"), "heads[0].listen: a Ping360 needs a line: udp://, serial:// or pty://");
-    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: nmea0183}]\n"),
-              "heads[0].listen: a NMEA 0183 depth sounder needs a line: tcp://, udp://, serial:// or pty:// (or send_to)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{}]\n"),
+              "heads[0].listen: a Ping360 needs a line: udp://, serial:// or pty://");
+    EXPECT_EQ(
+        yamlError("scene: x.sdf\nheads: [{type: nmea0183}]\n"),
+        "heads[0].listen: a NMEA 0183 depth sounder needs a line: tcp://, udp://, serial:// or pty:// (or send_to)");
     EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: nmea0183, send_to: udp://127.0.0.1:10110}]\n"), "");
     EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: nmea0183, send_to: udp://127.0.0.1:0}]\n"),
               "heads[0].send_to: udp://127.0.0.1:0: needs a port to send to");
@@ -111,11 +118,13 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
               "allow_remote: true) to serve it");
     EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: oculus, rate: 5}]\n"),
               "FILE: heads[0].rate: applies to type nmea0183, not oculus");
-    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: ping1d, listen: pty:///tmp/p, discovery: udp://127.0.0.1:30303}]\n"),
-              "FILE: heads[0].discovery: applies to type ping360, not ping1d");
+    EXPECT_EQ(
+        yamlError("scene: x.sdf\nheads: [{type: ping1d, listen: pty:///tmp/p, discovery: udp://127.0.0.1:30303}]\n"),
+        "FILE: heads[0].discovery: applies to type ping360, not ping1d");
     EXPECT_EQ(yamlError("scene: x.sdf\nlisten: tcp://127.0.0.1:99999\n"),
               "listen: 'tcp://127.0.0.1:99999': port '99999' is not a number within [0, 65535]");
-    EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"), "FILE: vehicle_pose: must be finite (got NaN or infinity)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nvehicle_pose: {xyz: [0, 0, .nan]}\n"),
+              "FILE: vehicle_pose: must be finite (got NaN or infinity)");
     daemon::RunConfig c;
     try {
         daemon::loadConfigFile("/nonexistent/c.yaml", c);
@@ -134,7 +143,8 @@ sonars:
   - {name: head, type: msis, beam_width_deg: 2, aperture_deg: 25, bins: 800, min_range: 0, max_range: 30,
      step_deg: 0.9, mode: sector, sector_start_deg: -45, sector_stop_deg: 45, motor_step_time: 0.006,
      max_ping_rate: 100, gain_db: 6, dtype: u8, db_min: -90, db_max: -10}
-)"), c);
+)"),
+                           c);
     ASSERT_EQ(c.sonars.size(), 1u);
     const auto& s = c.sonars[0];
     ASSERT_TRUE(s.msis);
@@ -185,7 +195,8 @@ sonars:
   - {acoustics: {tvg: 40log, beam_pattern: true, pulse_length: 1.0e-4, speckle: true, noise_floor_db: -90,
                  water: {temperature: 25, salinity: 35, depth: 1000, ph: 8}}}
   - {name: two, sound_speed: 1480, acoustics: {absorption: false, water: {temperature: 25}}}
-)"), c);
+)"),
+                           c);
     const auto& a = c.sonars[0].fls.acoustics;
     EXPECT_EQ(a.tvg, acoustics::Tvg::Spreading40);
     EXPECT_TRUE(a.beamPattern && a.speckle && a.absorption);
@@ -199,7 +210,9 @@ sonars:
     EXPECT_NO_THROW(daemon::validate(c));
     EXPECT_EQ(yamlError("sonars: [{acoustics: {tvg: 30log}}]\n"),
               "FILE: sonars[0].acoustics.tvg: expected off, 20log or 40log, got '30log'");
-    EXPECT_EQ(yamlError("sonars: [{acoustics: {colour: red}}]\n").rfind("FILE: sonars[0].acoustics.colour: unknown key", 0), 0u);
+    EXPECT_EQ(
+        yamlError("sonars: [{acoustics: {colour: red}}]\n").rfind("FILE: sonars[0].acoustics.colour: unknown key", 0),
+        0u);
     EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {ph: 8, tide: 1}}}]\n"),
               "FILE: sonars[0].acoustics.water.tide: unknown key (expected temperature, salinity, depth, ph)");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {pulse_length: -1}}]\n"),
@@ -211,8 +224,9 @@ sonars:
 TEST(RunConfig, MaterialsChangeBuiltInsAndAddNewOnes) {
     test::TempDir dir;
     daemon::RunConfig c;
-    daemon::loadConfigFile(dir.write("m.yaml", "materials: {sand: {lambert_mu_db: -30}, hull: {density: 7850, "
-                                               "sound_speed: 5960, roughness: 0.1}}\n"),
+    daemon::loadConfigFile(dir.write("m.yaml",
+                                     "materials: {sand: {lambert_mu_db: -30}, hull: {density: 7850, "
+                                     "sound_speed: 5960, roughness: 0.1}}\n"),
                            c);
     const auto named = [&](const std::string& n) {
         return *std::find_if(c.materials.begin(), c.materials.end(), [&](const auto& m) { return m.name == n; });
@@ -225,8 +239,10 @@ TEST(RunConfig, MaterialsChangeBuiltInsAndAddNewOnes) {
     EXPECT_EQ(yamlError("materials: {goo: {density: 1000}}\n"),
               "FILE: materials.goo: density and sound_speed go together (the impedance ρc)");
     EXPECT_EQ(yamlError("materials: {sand: {colour: 1}}\n"),
-              "FILE: materials.sand.colour: unknown key (expected lambert_mu, lambert_mu_db, density, sound_speed, roughness)");
-    EXPECT_EQ(yamlError("materials: {sand: {roughness: 2}}\n"), "FILE: materials.sand.roughness: must be within [0, 1] rad, got 2");
+              "FILE: materials.sand.colour: unknown key (expected lambert_mu, lambert_mu_db, density, sound_speed, "
+              "roughness)");
+    EXPECT_EQ(yamlError("materials: {sand: {roughness: 2}}\n"),
+              "FILE: materials.sand.roughness: must be within [0, 1] rad, got 2");
 }
 
 TEST(RunConfig, PresetsSetTheirFieldsAndTheSonarsKeysOverrideThem) {
@@ -237,12 +253,13 @@ scene: x.sdf
 sonars:
   - {name: paper, preset: cerqueira2016, bins: 750, acoustics: {water: {temperature: 20}}}
   - {name: head, type: msis, preset: ping360, max_range: 20}
-)"), c);
+)"),
+                           c);
     const auto& paper = c.sonars[0].fls;
     EXPECT_EQ(paper.acoustics.law, acoustics::EchoLaw::Cerqueira2016);
     EXPECT_DOUBLE_EQ(rad2deg(paper.fovHorizontal), 120.0);
     EXPECT_EQ(paper.beams, 256);
-    EXPECT_EQ(paper.bins, 750);  // the sonar's own key wins
+    EXPECT_EQ(paper.bins, 750);                  // the sonar's own key wins
     EXPECT_DOUBLE_EQ(paper.soundSpeed, 1497.0);  // the preset's, not Mackenzie's for the water given
     EXPECT_DOUBLE_EQ(paper.acoustics.water.temperature, 20.0);
     EXPECT_DOUBLE_EQ(paper.acoustics.water.salinity, 0.0);  // the preset's, kept
@@ -255,7 +272,8 @@ sonars:
     EXPECT_EQ(yamlError("sonars: [{preset: gemini}]\n"),
               "FILE: sonars[0].preset: unknown preset 'gemini' (known: cerqueira2016, ping360, oculus_m750d_lf, "
               "oculus_m750d_hf, oculus_m1200d_lf, oculus_m1200d_hf, gemini_720is)");
-    EXPECT_EQ(yamlError("sonars: [{preset: ping360}]\n"), "FILE: sonars[0].preset: ping360 is an msis preset; this sonar is an fls");
+    EXPECT_EQ(yamlError("sonars: [{preset: ping360}]\n"),
+              "FILE: sonars[0].preset: ping360 is an msis preset; this sonar is an fls");
     EXPECT_EQ(yamlError("sonars: [{type: msis, preset: gemini_720is}]\n"),
               "FILE: sonars[0].preset: gemini_720is is an fls preset; this sonar is an msis");
     EXPECT_EQ(yamlError("sonars: [{acoustics: {law: seed}}]\n"),
@@ -272,7 +290,8 @@ sonars:
   - {name: hf, preset: oculus_m750d_hf}
   - {name: gemini, preset: gemini_720is, beam_width_deg: 1.5}
   - {name: plain, beams: 100, fov_deg: 50}
-)"), c);
+)"),
+                           c);
     const auto& lf = c.sonars[0].fls;
     EXPECT_DOUBLE_EQ(lf.frequency, 750e3);
     EXPECT_EQ(lf.beams, 512);

@@ -1,11 +1,10 @@
 // SDF worlds: shapes, composed poses, mesh formats and URIs, and bad input.
-#include <gtest/gtest.h>
+#include <cmath>
 
+#include <gtest/gtest.h>
 #include <osg/MatrixTransform>
 #include <osg/NodeVisitor>
 #include <osgDB/WriteFile>
-
-#include <cmath>
 
 #include "scene/mesh_loader.hpp"
 #include "scene/scene_error.hpp"
@@ -35,8 +34,8 @@ osg::MatrixTransform* findTransform(osg::Node& root, const std::string& name) {
 std::string meshVisual(const std::string& name, const std::string& pose, const std::string& uri, double scale = 1) {
     const std::string s = std::to_string(scale);
     return "<model name=\"" + name + "\"><static>true</static><pose>" + pose +
-           "</pose><link name=\"link\"><visual name=\"visual\"><geometry><mesh><uri>" + uri + "</uri><scale>" + s + " " +
-           s + " " + s + "</scale></mesh></geometry></visual></link></model>";
+           "</pose><link name=\"link\"><visual name=\"visual\"><geometry><mesh><uri>" + uri + "</uri><scale>" + s +
+           " " + s + " " + s + "</scale></mesh></geometry></visual></link></model>";
 }
 
 using test::sceneError;
@@ -69,11 +68,11 @@ TEST(SdfWorld, ComposesModelLinkAndVisualPoses) {
 
 TEST(SdfWorld, LoadsEveryPrimitiveShape) {
     TempDir dir;
-    const auto file = dir.write("w.sdf", world(
-        model("b", "0 0 0 0 0 0", "<box><size>1 1 1</size></box>") +
-        model("c", "3 0 0 0 0 0", "<cylinder><radius>0.5</radius><length>2</length></cylinder>") +
-        model("s", "6 0 0 0 0 0", "<sphere><radius>0.5</radius></sphere>") +
-        model("p", "0 0 -1 0 0 0", "<plane><normal>0 0 1</normal><size>10 10</size></plane>")));
+    const auto file = dir.write(
+        "w.sdf", world(model("b", "0 0 0 0 0 0", "<box><size>1 1 1</size></box>") +
+                       model("c", "3 0 0 0 0 0", "<cylinder><radius>0.5</radius><length>2</length></cylinder>") +
+                       model("s", "6 0 0 0 0 0", "<sphere><radius>0.5</radius></sphere>") +
+                       model("p", "0 0 -1 0 0 0", "<plane><normal>0 0 1</normal><size>10 10</size></plane>")));
     const auto s = scene::loadSdfWorld(file, scene::ResourceResolver());
     EXPECT_EQ(s.visuals, 4u);
     EXPECT_GT(s.triangles, 12u + 2u);
@@ -86,13 +85,15 @@ TEST(SdfWorld, ResolvesRelativeFileAndModelUrisAndReadsEveryMeshFormat) {
     for (const char* ext : {"obj", "stl", "ply", "dae"})
         fs::copy_file(dataDir() / "meshes" / (std::string("cube.") + ext), meshes / (std::string("cube.") + ext));
     // osgt is OSG's own format: write one from the obj.
-    ASSERT_TRUE(osgDB::writeNodeFile(*scene::loadMesh(dataDir() / "meshes" / "cube.obj", [](const fs::path&, const std::string&) { return std::nullopt; }), (meshes / "cube.osgt").string()));
-    const auto file = dir.write("worlds/w.sdf", world(
-        meshVisual("rel", "0 0 0 0 0 0", "../models/cubes/meshes/cube.obj") +
-        meshVisual("abs", "2 0 0 0 0 0", "file://" + (meshes / "cube.stl").string()) +
-        meshVisual("model", "4 0 0 0 0 0", "model://cubes/meshes/cube.ply") +
-        meshVisual("dae", "6 0 0 0 0 0", "model://cubes/meshes/cube.dae") +
-        meshVisual("osgt", "8 0 0 0 0 0", (meshes / "cube.osgt").string())));
+    ASSERT_TRUE(osgDB::writeNodeFile(*scene::loadMesh(dataDir() / "meshes" / "cube.obj",
+                                                      [](const fs::path&, const std::string&) { return std::nullopt; }),
+                                     (meshes / "cube.osgt").string()));
+    const auto file =
+        dir.write("worlds/w.sdf", world(meshVisual("rel", "0 0 0 0 0 0", "../models/cubes/meshes/cube.obj") +
+                                        meshVisual("abs", "2 0 0 0 0 0", "file://" + (meshes / "cube.stl").string()) +
+                                        meshVisual("model", "4 0 0 0 0 0", "model://cubes/meshes/cube.ply") +
+                                        meshVisual("dae", "6 0 0 0 0 0", "model://cubes/meshes/cube.dae") +
+                                        meshVisual("osgt", "8 0 0 0 0 0", (meshes / "cube.osgt").string())));
     const auto s = scene::loadSdfWorld(file, scene::ResourceResolver({dir.path() / "models"}));
     EXPECT_EQ(s.visuals, 5u);
     EXPECT_EQ(s.triangles, 5u * 12u);
@@ -137,7 +138,8 @@ TEST(SdfWorld, EveryMeshFormatRendersWithTrueNormals) {
     for (const char* ext : {"obj", "stl", "dae", "ply", "obj"}) {
         const std::string mesh = std::string("cube.") + ext;
         if (!fs::exists(dir.path() / mesh)) fs::copy_file(dataDir() / "meshes" / mesh, dir.path() / mesh);
-        const auto file = dir.write(std::string("w_") + ext + ".sdf", world(meshVisual("cube", "10.05 0 0 0 0 0", mesh, 2)));
+        const auto file =
+            dir.write(std::string("w_") + ext + ".sdf", world(meshVisual("cube", "10.05 0 0 0 0 0", mesh, 2)));
         const auto sceneGraph = scene::loadSdfWorld(file, scene::ResourceResolver());
         daemon::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
         EXPECT_NEAR(beamEnergy(pipeline.ping(Pose(), 0), 0) / expected, 1.0, 0.01) << mesh;
@@ -145,7 +147,8 @@ TEST(SdfWorld, EveryMeshFormatRendersWithTrueNormals) {
 }
 
 TEST(SdfWorld, AMissingSceneFileIsNamed) {
-    EXPECT_NE(sceneError("/nonexistent/world.sdf").find("scene file not found: /nonexistent/world.sdf"), std::string::npos);
+    EXPECT_NE(sceneError("/nonexistent/world.sdf").find("scene file not found: /nonexistent/world.sdf"),
+              std::string::npos);
 }
 
 TEST(SdfWorld, MalformedSdfNamesTheFile) {
@@ -160,8 +163,9 @@ TEST(SdfWorld, MalformedSdfNamesTheFile) {
 TEST(SdfWorld, AVersionThatIsNotANumberIsASceneError) {
     TempDir dir;
     const auto file = dir.write("bad.sdf", "<sdf version=\"1.,9\"><world name=\"w\"/></sdf>");
-    EXPECT_EQ(sceneError(file), file.string() + ": invalid SDF: libsdformat threw stoi (libsdformat 12 does for an "
-                                             "<sdf version> that is not a number, such as \"1.,9\")");
+    EXPECT_EQ(sceneError(file), file.string() +
+                                    ": invalid SDF: libsdformat threw stoi (libsdformat 12 does for an "
+                                    "<sdf version> that is not a number, such as \"1.,9\")");
 }
 
 TEST(SdfWorld, AMissingMeshNamesTheUriTheVisualAndWhereItLooked) {
@@ -191,21 +195,24 @@ TEST(SdfWorld, AReflectivityOutsideZeroToOneNamesTheVisual) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(model("shiny", "0 0 0 0 0 0", "<box><size>1 1 1</size></box>", 1.5)));
     const std::string e = sceneError(file);
-    EXPECT_NE(e.find("shiny::link::visual: sonarsim:reflectivity must be within [0, 1], got 1.5"), std::string::npos) << e;
+    EXPECT_NE(e.find("shiny::link::visual: sonarsim:reflectivity must be within [0, 1], got 1.5"), std::string::npos)
+        << e;
 }
 
 TEST(SdfWorld, ANonNumericReflectivityNamesTheVisual) {
     TempDir dir;
-    const std::string visual = "<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry>"
-                               "<box><size>1 1 1</size></box></geometry><sonarsim:reflectivity>shiny"
-                               "</sonarsim:reflectivity></visual></link></model>";
+    const std::string visual =
+        "<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\"><geometry>"
+        "<box><size>1 1 1</size></box></geometry><sonarsim:reflectivity>shiny"
+        "</sonarsim:reflectivity></visual></link></model>";
     const std::string e = sceneError(dir.write("w.sdf", world(visual)));
     EXPECT_NE(e.find("m::l::v: sonarsim:reflectivity must be a number, got 'shiny'"), std::string::npos) << e;
 }
 
 TEST(SdfWorld, AnUnsupportedGeometryNamesTheVisual) {
     TempDir dir;
-    const auto file = dir.write("w.sdf", world(model("pill", "0 0 0 0 0 0", "<capsule><radius>1</radius><length>2</length></capsule>")));
+    const auto file = dir.write(
+        "w.sdf", world(model("pill", "0 0 0 0 0 0", "<capsule><radius>1</radius><length>2</length></capsule>")));
     EXPECT_NE(sceneError(file).find("pill::link::visual: unsupported geometry"), std::string::npos);
 }
 
@@ -219,20 +226,22 @@ std::string taggedBox(const std::string& model, const std::string& visual, const
 
 TEST(SdfWorld, EachVisualFindsItsMaterialInOrderAndOnlyUsedOnesAreKept) {
     TempDir dir;
-    const auto file = dir.write(
-        "w.sdf",
-        world(taggedBox("a", "v", "<sonarsim:material>steel</sonarsim:material>") +
-              // the explicit tag wins over the name
-              taggedBox("b", "sand_patch", "<sonarsim:material>concrete</sonarsim:material>") +
-              taggedBox("c", "v", "<sonarsim:reflectivity>0.5</sonarsim:reflectivity>") +
-              taggedBox("d", "v", "<material><script><uri>file://media/materials/scripts/gazebo.material</uri><name>Gazebo/Sand</name></script></material>") +
-              taggedBox("e", "Rock_01", "") + taggedBox("f", "hull", "") +
-              taggedBox("g", "other", "<sonarsim:material>steel</sonarsim:material>")));
+    const auto file =
+        dir.write("w.sdf", world(taggedBox("a", "v", "<sonarsim:material>steel</sonarsim:material>") +
+                                 // the explicit tag wins over the name
+                                 taggedBox("b", "sand_patch", "<sonarsim:material>concrete</sonarsim:material>") +
+                                 taggedBox("c", "v", "<sonarsim:reflectivity>0.5</sonarsim:reflectivity>") +
+                                 taggedBox("d", "v",
+                                           "<material><script><uri>file://media/materials/scripts/gazebo.material</"
+                                           "uri><name>Gazebo/Sand</name></script></material>") +
+                                 taggedBox("e", "Rock_01", "") + taggedBox("f", "hull", "") +
+                                 taggedBox("g", "other", "<sonarsim:material>steel</sonarsim:material>")));
     const auto s = scene::loadSdfWorld(file, scene::ResourceResolver());
     std::vector<std::string> names;
     for (const auto& m : s.surfaces) names.push_back(m.name);
     // Steel twice, one entry; silt, mud, gravel: in no visual, not kept.
-    EXPECT_EQ(names, (std::vector<std::string>{"steel", "concrete", "reflectivity 0.500000", "sand", "rock", "default"}));
+    EXPECT_EQ(names,
+              (std::vector<std::string>{"steel", "concrete", "reflectivity 0.500000", "sand", "rock", "default"}));
     EXPECT_EQ(s.surfaces[2].lambertMu, 0.5);
     EXPECT_EQ(s.surfaces[5].lambertMu, scene::kDefaultReflectivity);
     EXPECT_FALSE(s.surfaces[0].lambertMu);  // steel's diffuse part is R²
@@ -248,7 +257,7 @@ TEST(SdfWorld, AnUnknownMaterialNamesTheVisualAndTheKnownOnes) {
     TempDir dir;
     const auto file = dir.write("w.sdf", world(taggedBox("m", "v", "<sonarsim:material>cheese</sonarsim:material>")));
     EXPECT_NE(sceneError(file).find("m::l::v: sonarsim:material 'cheese' is not a material (known: sand, silt, mud, "
-                                 "gravel, rock, steel, concrete)"),
+                                    "gravel, rock, steel, concrete)"),
               std::string::npos)
         << sceneError(file);
 }

@@ -2,19 +2,18 @@
 // and the files meshes refer to, confined to the scene's folder and the
 // resource paths; length fields refused before their bytes are held; and the
 // token file.
-#include <gtest/gtest.h>
-
-#include <sonarsim/client.hpp>
-#include <sonarsim/local_daemon.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+#include <sonarsim/client.hpp>
+#include <sonarsim/local_daemon.hpp>
+
 #include "daemon/run_config.hpp"
 #include "scene/resource_resolver.hpp"
-#include "scene/sdf_world.hpp"
 #include "scene/scene_error.hpp"
+#include "scene/sdf_world.hpp"
 #include "sonarsim_protocol/framing.hpp"
 #include "test_support.hpp"
 
@@ -49,16 +48,17 @@ struct Folders {
         return refused("mesh URI '" + uri + "'", names);
     }
     std::string refused(const std::string& what, const fs::path& names) const {
-        return what + " names " + fs::weakly_canonical(names).string() + ", outside the folders a scene may read from: " +
-               scene.string() + " (the SDF file's), " + models.string() + "; add its folder to resource_path to allow it";
+        return what + " names " + fs::weakly_canonical(names).string() +
+               ", outside the folders a scene may read from: " + scene.string() + " (the SDF file's), " +
+               models.string() + "; add its folder to resource_path to allow it";
     }
 };
 
 TEST(Security, MeshUrisThatLeaveTheSceneAndResourceFoldersAreRefused) {
     const Folders f;
     const ResourceResolver resolver({f.models});
-    for (const std::string& uri : std::vector<std::string>{"../secret.obj", "../scene/../secret.obj", f.secret.string(), "file://" + f.secret.string(),
-                                  "model://../secret.obj"})
+    for (const std::string& uri : std::vector<std::string>{"../secret.obj", "../scene/../secret.obj", f.secret.string(),
+                                                           "file://" + f.secret.string(), "model://../secret.obj"})
         EXPECT_EQ(errorOf(resolver, uri, f.scene), f.outside(uri, f.secret)) << uri;
     EXPECT_EQ(errorOf(resolver, "/etc/passwd", f.scene), f.outside("/etc/passwd", "/etc/passwd"));
     EXPECT_EQ(errorOf(resolver, "../../../../../../../../etc/passwd", f.scene),
@@ -122,11 +122,14 @@ TEST(Security, IncludesThatLeaveTheSceneAndResourceFoldersAreRefused) {
         EXPECT_EQ(sceneError(world, resolver), f.refused("an <include> in " + world.string(), boat)) << uri;
     }
     // Any other file is refused before libsdformat opens it.
-    const fs::path other = f.dir.write("scene/other.sdf", sdfWith("<include><uri>" + f.secret.string() + "</uri></include>"));
-    EXPECT_EQ(sceneError(other, resolver), other.string() + ": " + f.refused("include URI '" + f.secret.string() + "'", f.secret));
+    const fs::path other =
+        f.dir.write("scene/other.sdf", sdfWith("<include><uri>" + f.secret.string() + "</uri></include>"));
+    EXPECT_EQ(sceneError(other, resolver),
+              other.string() + ": " + f.refused("include URI '" + f.secret.string() + "'", f.secret));
     // A relative one it does not find from the working folder comes to the resolver.
     const fs::path relative = f.dir.write("scene/relative.sdf", sdfWith("<include><uri>../boat</uri></include>"));
-    EXPECT_EQ(sceneError(relative, resolver), relative.string() + ": " + f.refused("include URI '../boat'", f.dir.path() / "boat"));
+    EXPECT_EQ(sceneError(relative, resolver),
+              relative.string() + ": " + f.refused("include URI '../boat'", f.dir.path() / "boat"));
     // model:// is looked up in the allowed folders only: the scene's, then the resource folders.
     const fs::path world = f.dir.write("scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"));
     EXPECT_EQ(sceneError(world, resolver), world.string() + ": include not found: 'model://boat' (tried " +
@@ -140,9 +143,9 @@ TEST(Security, IncludesInsideTheAllowedFoldersLoad) {
     const Folders f;
     writeModel(f.dir, "models/boat");
     writeModel(f.dir, "scene/local_boat");
-    const fs::path world = f.dir.write(
-        "scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"
-                                   "<include><uri>local_boat</uri><name>second</name></include>"));
+    const fs::path world =
+        f.dir.write("scene/world.sdf", sdfWith("<include><uri>model://boat</uri></include>"
+                                               "<include><uri>local_boat</uri><name>second</name></include>"));
     EXPECT_EQ(scene::loadSdfWorld(world, ResourceResolver({f.models})).visuals, 2u);
 }
 
@@ -180,8 +183,9 @@ TEST(Security, FilesAMeshRefersToAreConfinedToo) {
     const ResourceResolver resolver({f.models});
     auto worldWith = [&](const std::string& mtllib) {
         f.dir.write("scene/hull.obj", "mtllib " + mtllib + "\n" + triangle);
-        return f.dir.write("scene/world.sdf", sdfWith("<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\">"
-                                                      "<geometry><mesh><uri>hull.obj</uri></mesh></geometry></visual></link></model>"));
+        return f.dir.write("scene/world.sdf",
+                           sdfWith("<model name=\"m\"><static>true</static><link name=\"l\"><visual name=\"v\">"
+                                   "<geometry><mesh><uri>hull.obj</uri></mesh></geometry></visual></link></model>"));
     };
     const std::string mesh = (f.scene / "hull.obj").string();
     const std::string prefix = "m::l::v: mesh '" + mesh + "': ";

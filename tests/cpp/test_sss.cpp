@@ -1,12 +1,12 @@
 // The side-scan sonar: its config, each channel's pose and beam, a ping
 // made of the two channels, and pings over a flat seabed on the real
 // renderer, checked against geometry and the echo model worked out by hand.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "daemon/run_config.hpp"
 #include "heads/native/native_codec.hpp"
@@ -202,7 +202,7 @@ TEST(SssGeometry, ASeabedPointAbeamIsAtAzimuthZeroAndElevationTiltMinusDepressio
     // on starboard.
     SssConfig c;
     c.tilt = deg2rad(20);
-    const Pose sonarPose(10, -3, 5, 0, 0, deg2rad(37));  // heading 37° left of east
+    const Pose sonarPose(10, -3, 5, 0, 0, deg2rad(37));               // heading 37° left of east
     const Vec3 across = sonarPose.Rot().RotateVector(Vec3(0, 1, 0));  // to port, level
     const Vec3 ahead = sonarPose.Rot().RotateVector(Vec3(1, 0, 0));
     const Vec3 below(sonarPose.Pos().X(), sonarPose.Pos().Y(), 0);
@@ -504,7 +504,7 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     const sonar::SonarSpec spec = sssSpec();
     const v1::SonarConfig m = heads::native::toMessage(spec);
     EXPECT_EQ(m.type(), v1::SONAR_TYPE_SSS);
-    EXPECT_EQ(m.beams(), 2u);  // port and starboard, as its frames have
+    EXPECT_EQ(m.beams(), 2u);                 // port and starboard, as its frames have
     EXPECT_DOUBLE_EQ(m.fov(), deg2rad(1.0));  // each beam's horizontal width
     EXPECT_DOUBLE_EQ(m.aperture(), deg2rad(50.0));
     ASSERT_TRUE(m.has_tilt());

@@ -109,7 +109,8 @@ inline gl::HeadlessContext& context() {
 // An SDF 1.9 world with the sonarsim namespace declared, around `models`.
 inline std::string world(const std::string& models) {
     return "<?xml version=\"1.0\"?>\n<sdf version=\"1.9\" xmlns:sonarsim=\"urn:sonarsim:sdf\">"
-           "<world name=\"w\">" + models + "</world></sdf>\n";
+           "<world name=\"w\">" +
+           models + "</world></sdf>\n";
 }
 
 // A static model with one visual.

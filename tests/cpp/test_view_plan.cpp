@@ -1,7 +1,7 @@
 // The split of the field into views and the automatic render resolution.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "sonar/view_plan.hpp"
 
@@ -85,7 +85,8 @@ TEST(ViewPlan, AViewNeverExceedsFourMegapixels) {
     for (const auto& v : sonar::planViews(fls(120, 20, 256, 8192))) {
         EXPECT_LE(double(v.width) * v.height, sonar::ViewPlanRules::kMaxPixelsPerView * 1.01);
         EXPECT_GT(double(v.width) * v.height, sonar::ViewPlanRules::kMaxPixelsPerView * 0.99);
-        EXPECT_NEAR(double(v.width) / v.height, std::tan(deg2rad(30)) / (2 * std::tan(deg2rad(10)) / std::cos(deg2rad(30))), 0.01);
+        EXPECT_NEAR(double(v.width) / v.height,
+                    std::tan(deg2rad(30)) / (2 * std::tan(deg2rad(10)) / std::cos(deg2rad(30))), 0.01);
     }
 }
 
@@ -93,7 +94,8 @@ TEST(ViewPlan, SizesStayWithinLimitsAndTheOverrideWins) {
     const auto tiny = sonar::planViews(fls(1, 1, 1, 1));
     EXPECT_EQ(tiny[0].width, sonar::ViewPlanRules::kMinPixels);
     EXPECT_EQ(tiny[0].height, sonar::ViewPlanRules::kMinPixels);
-    const auto wide = sonar::planViews(fls(90, 1, 2048, 16384));  // asks 16550 × 408 (6.8 Mpx), coarsened to 4 Mpx: still over the side limit
+    const auto wide = sonar::planViews(
+        fls(90, 1, 2048, 16384));  // asks 16550 × 408 (6.8 Mpx), coarsened to 4 Mpx: still over the side limit
     EXPECT_EQ(wide[0].width, sonar::ViewPlanRules::kMaxPixels);
     FlsConfig c = fls(120, 20);
     c.renderSize = sonar::RenderSize{640, 48};

@@ -1,4 +1,5 @@
-// libFuzzer target: the native protocol's TCP and COBS framing and the server's envelope decoding (sonarsim::fuzz::nativeFraming in targets.hpp).
+// libFuzzer target: the native protocol's TCP and COBS framing and the server's envelope decoding
+// (sonarsim::fuzz::nativeFraming in targets.hpp).
 #include "targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,4 +1,5 @@
-// libFuzzer target: the Oculus parser, its message layouts and the head fed any bytes (sonarsim::fuzz::oculus in targets.hpp).
+// libFuzzer target: the Oculus parser, its message layouts and the head fed any bytes (sonarsim::fuzz::oculus in
+// targets.hpp).
 #include "targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

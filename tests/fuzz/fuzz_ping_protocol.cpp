@@ -1,4 +1,5 @@
-// libFuzzer target: the Ping protocol parser and every Ping360 and Ping1D payload layout (sonarsim::fuzz::pingProtocol in targets.hpp).
+// libFuzzer target: the Ping protocol parser and every Ping360 and Ping1D payload layout (sonarsim::fuzz::pingProtocol
+// in targets.hpp).
 #include "targets.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

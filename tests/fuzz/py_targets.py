@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numpy as np
 from google.protobuf.message import DecodeError
-
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire as sonarsim_wire  # the module; wire() is a target
 from sonarsim.client import decode_frame
@@ -42,7 +41,7 @@ def _decode_stream(decoder, data: bytes, chunk: int, stop_at_error: bool) -> lis
     """Each frame's payload, or its error's code, as `decoder` makes them of `data` fed in pieces."""
     out = []
     for at in range(0, len(data), chunk or len(data) + 1):
-        decoder.feed(data[at:at + (chunk or len(data))])
+        decoder.feed(data[at : at + (chunk or len(data))])
         while True:
             try:
                 payload = decoder.next()
@@ -61,11 +60,15 @@ def wire(data: bytes) -> None:
     """Input: a TCP byte stream, taken also as a serial line."""
     for limit in (sonarsim_wire.SERVER_MAX_PAYLOAD, sonarsim_wire.CLIENT_MAX_PAYLOAD):
         tcp = _decode_stream(sonarsim_wire.StreamDecoder(limit), data, 0, True)
-        require(_decode_stream(sonarsim_wire.StreamDecoder(limit), data, 1, True) == tcp,
-                "TCP framing depends on how the bytes were split")
+        require(
+            _decode_stream(sonarsim_wire.StreamDecoder(limit), data, 1, True) == tcp,
+            "TCP framing depends on how the bytes were split",
+        )
         serial = _decode_stream(sonarsim_wire.SerialDecoder(limit), data, 0, False)
-        require(_decode_stream(sonarsim_wire.SerialDecoder(limit), data, 1, False) == serial,
-                "serial framing depends on how the bytes were split")
+        require(
+            _decode_stream(sonarsim_wire.SerialDecoder(limit), data, 1, False) == serial,
+            "serial framing depends on how the bytes were split",
+        )
         for payload in tcp + serial:
             if isinstance(payload, bytes):
                 try:
@@ -87,8 +90,10 @@ def sonar_frame(data: bytes) -> None:
         frame = decode_frame(message)
     except sonarsim_wire.ProtocolError:
         return
-    require(frame.data.shape == (message.beams, message.bins) and frame.data.dtype == np.float32,
-            "a decoded frame's data is not float32 beams × bins")
+    require(
+        frame.data.shape == (message.beams, message.bins) and frame.data.dtype == np.float32,
+        "a decoded frame's data is not float32 beams × bins",
+    )
 
 
 def recording(data: bytes) -> None:
@@ -99,8 +104,10 @@ def recording(data: bytes) -> None:
         warnings.simplefilter("ignore", TruncatedRecordingWarning)
         try:
             for _, frame, envelope in iter_recording(path):
-                require(sonarsim_wire.parse_envelope(sonarsim_wire.check_frame(frame)) == envelope,
-                        "a recording's frame does not decode to its Envelope")
+                require(
+                    sonarsim_wire.parse_envelope(sonarsim_wire.check_frame(frame)) == envelope,
+                    "a recording's frame does not decode to its Envelope",
+                )
         except ValueError:
             return
 

@@ -32,9 +32,11 @@ FAILURES = ("crash", "leak", "timeout", "oom")
 
 def targets(build: Path, python: str) -> dict[str, list[str]]:
     """Each target's command, C++ first."""
-    found = {p.name[len("fuzz_"):]: [str(p)] for p in sorted(build.glob("fuzz_*")) if p.is_file() and os.access(p, os.X_OK)}
+    found = {
+        p.name[len("fuzz_") :]: [str(p)] for p in sorted(build.glob("fuzz_*")) if p.is_file() and os.access(p, os.X_OK)
+    }
     for script in sorted(FUZZ.glob("fuzz_py_*.py")):
-        found[script.stem[len("fuzz_"):]] = [python, str(script)]
+        found[script.stem[len("fuzz_") :]] = [python, str(script)]
     return found
 
 
@@ -66,17 +68,35 @@ def run_target(name: str, command: list[str], build: Path, seconds: int) -> dict
     for d in (corpus, artifacts, logs, scratch):
         d.mkdir(parents=True, exist_ok=True)
     before = {p.name for p in artifacts.iterdir()}
-    argv = [*command, str(corpus), str(seeds), f"-max_total_time={seconds}", "-print_final_stats=1",
-            "-timeout=10", "-rss_limit_mb=2048", f"-artifact_prefix={artifacts}/"]
+    argv = [
+        *command,
+        str(corpus),
+        str(seeds),
+        f"-max_total_time={seconds}",
+        "-print_final_stats=1",
+        "-timeout=10",
+        "-rss_limit_mb=2048",
+        f"-artifact_prefix={artifacts}/",
+    ]
     start = time.monotonic()
     # The slack past -max_total_time: a last slow input and the final stats.
     try:
-        proc = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors="replace",
-                              timeout=seconds + 120, cwd=ROOT, env={**os.environ, "TMPDIR": str(scratch)})
+        proc = subprocess.run(
+            argv,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            errors="replace",
+            timeout=seconds + 120,
+            cwd=ROOT,
+            env={**os.environ, "TMPDIR": str(scratch)},
+        )
         log, code = proc.stdout, proc.returncode
     except subprocess.TimeoutExpired as e:  # a hung target: its report says so, and the others still run
         out = e.stdout or ""
-        log = (out.decode(errors="replace") if isinstance(out, bytes) else out) + "\n=== ERROR: hung past the time allowed ===\n"
+        log = (
+            out.decode(errors="replace") if isinstance(out, bytes) else out
+        ) + "\n=== ERROR: hung past the time allowed ===\n"
         code = None
     wall = time.monotonic() - start
     (logs / f"{name}.log").write_text(log)
@@ -94,16 +114,27 @@ def run_target(name: str, command: list[str], build: Path, seconds: int) -> dict
         "peak_rss_mb": stat(log, "peak_rss_mb"),
         "seeds": len(list(seeds.iterdir())) if seeds.is_dir() else 0,
         "exit_code": code,
-        "crashes": [{"file": str(p.relative_to(ROOT) if p.is_relative_to(ROOT) else p),
-                     "kind": next(k for k in FAILURES if p.name.startswith(k))} for p in new],
+        "crashes": [
+            {
+                "file": str(p.relative_to(ROOT) if p.is_relative_to(ROOT) else p),
+                "kind": next(k for k in FAILURES if p.name.startswith(k)),
+            }
+            for p in new
+        ],
         "failure": summary[:3],
         "log": str((logs / f"{name}.log").relative_to(ROOT) if logs.is_relative_to(ROOT) else logs / f"{name}.log"),
     }
 
 
 def machine() -> str:
-    model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                  if line.startswith("model name")), platform.processor())
+    model = next(
+        (
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        ),
+        platform.processor(),
+    )
     return f"{os.cpu_count()} × {model}, {platform.system()} {platform.release()}"
 
 
@@ -122,9 +153,11 @@ def markdown(results: list[dict]) -> str:
         crashes = ", ".join(f"{c['kind']}: `{c['file']}`" for c in r["crashes"]) or "none"
         if r["exit_code"] != 0 and not r["crashes"]:
             crashes = f"exit {r['exit_code']}, no artifact (see {r['log']})"
-        lines.append(f"| {r['target']} | {r['engine']} | {r['seconds']} | {r['executions'] or 0:,} | "
-                     f"{r['executions_per_second'] or 0:,} | {cov.get('cov', '?')} / {cov.get('ft', '?')} | "
-                     f"{cov.get('corp', '?')} | {crashes} |")
+        lines.append(
+            f"| {r['target']} | {r['engine']} | {r['seconds']} | {r['executions'] or 0:,} | "
+            f"{r['executions_per_second'] or 0:,} | {cov.get('cov', '?')} / {cov.get('ft', '?')} | "
+            f"{cov.get('corp', '?')} | {crashes} |"
+        )
     fixed = sorted(p.relative_to(ROOT) for p in (FUZZ / "regressions").glob("*/*") if p.is_file())
     lines += ["", "Crashes found earlier, fixed, and replayed by `make test` (tests/fuzz/regressions/):", ""]
     lines += [f"- `{p}`" for p in fixed] or ["- none"]
@@ -158,8 +191,9 @@ def main() -> int:
     # The summary covers every target with a report, this run's or an earlier one's.
     every = {r["target"]: r for r in (json.loads(p.read_text()) for p in sorted((args.out / "fuzz").glob("*.json")))}
     order = list(found)
-    (args.out / "fuzz.md").write_text(markdown(sorted(every.values(), key=lambda r: order.index(r["target"])
-                                                        if r["target"] in order else len(order))))
+    (args.out / "fuzz.md").write_text(
+        markdown(sorted(every.values(), key=lambda r: order.index(r["target"]) if r["target"] in order else len(order)))
+    )
     return 1 if any(r["crashes"] or r["exit_code"] != 0 for r in results) else 0
 
 

@@ -8,8 +8,6 @@
 // escaping, a sanitizer report, or a broken invariant (Violation) is a bug.
 #pragma once
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +18,8 @@
 #include <string_view>
 #include <variant>
 #include <vector>
+
+#include <unistd.h>
 
 #include "daemon/head_factory.hpp"
 #include "daemon/run_config.hpp"
@@ -56,8 +56,8 @@ void inChunks(std::string_view bytes, std::size_t chunk, Feed&& feed) {
 // A file of this process's own scratch folder, holding `text`: the loaders take paths.
 inline std::filesystem::path scratchFile(const std::string& name, std::string_view text) {
     struct Folder {
-        std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     ("sonarsim-fuzz-" + std::to_string(::getpid()));
+        std::filesystem::path path =
+            std::filesystem::temp_directory_path() / ("sonarsim-fuzz-" + std::to_string(::getpid()));
         Folder() { std::filesystem::create_directories(path); }
         ~Folder() { std::filesystem::remove_all(path); }
     };
@@ -118,8 +118,8 @@ inline bool samePose(const protocol::v1::Pose3& a, const protocol::v1::Pose3& b)
     const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); };
     const auto &p = a.position(), &q = b.position();
     const auto &r = a.orientation(), &o = b.orientation();
-    return near(p.x(), q.x()) && near(p.y(), q.y()) && near(p.z(), q.z()) && near(r.w(), o.w()) &&
-           near(r.x(), o.x()) && near(r.y(), o.y()) && near(r.z(), o.z());
+    return near(p.x(), q.x()) && near(p.y(), q.y()) && near(p.z(), q.z()) && near(r.w(), o.w()) && near(r.x(), o.x()) &&
+           near(r.y(), o.y()) && near(r.z(), o.z());
 }
 
 // What the server does with one payload (daemon/server.cpp): InvalidMessage is its only refusal.
@@ -132,8 +132,8 @@ inline void serveEnvelope(const std::string& payload) {
     } catch (const protocol::ProtocolError&) {
         return;
     }
-    const v1::Envelope again = protocol::parseEnvelope(
-        protocol::checkFrame(protocol::encodeFrame(m), protocol::kClientMaxPayload));
+    const v1::Envelope again =
+        protocol::parseEnvelope(protocol::checkFrame(protocol::encodeFrame(m), protocol::kClientMaxPayload));
     require(again.SerializeAsString() == m.SerializeAsString(), "an Envelope changed through encodeFrame");
     try {
         switch (m.body_case()) {
@@ -151,8 +151,7 @@ inline void serveEnvelope(const std::string& payload) {
                         unmounted.clear_mount();
                         require(echoed.SerializeAsString() == unmounted.SerializeAsString(),
                                 "a SonarConfig sent back as reported changed the sonar");
-                    } catch (const native::InvalidMessage&) {
-                    }
+                    } catch (const native::InvalidMessage&) {}
                 }
                 return;
             case v1::Envelope::kPose:
@@ -162,10 +161,10 @@ inline void serveEnvelope(const std::string& payload) {
             case v1::Envelope::kPingRequest:
                 if (m.ping_request().has_vehicle()) native::fromMessage(m.ping_request().vehicle(), "vehicle");
                 return;
-            default: return;
+            default:
+                return;
         }
-    } catch (const native::InvalidMessage&) {
-    }
+    } catch (const native::InvalidMessage&) {}
 }
 
 // Input: a TCP byte stream, taken also as a serial line.
@@ -364,16 +363,13 @@ inline void oculus(std::string_view in) {
     for (const auto& m : messages) {
         try {
             require(oc::SimpleFire::decode(m).encode() == m, "a SimpleFire re-encodes differently");
-        } catch (const oc::LayoutError&) {
-        }
+        } catch (const oc::LayoutError&) {}
         try {
             oc::SimplePingResult::decode(m);
-        } catch (const oc::LayoutError&) {
-        }
+        } catch (const oc::LayoutError&) {}
         try {
             oc::StatusMessage::decode(m);
-        } catch (const oc::LayoutError&) {
-        }
+        } catch (const oc::LayoutError&) {}
     }
     const std::uint8_t echo = std::uint8_t(in[1]);
     oc::OculusHead head(echo & 1 ? oc::Model::M1200d : oc::Model::M750d);
@@ -411,8 +407,7 @@ inline void sdfWorld(std::string_view text) {
     try {
         const scene::Scene s = scene::loadSdfWorld(file, scene::ResourceResolver());
         require(s.root && s.root->getNumChildren() == s.visuals, "a Scene's visuals are not its root's children");
-    } catch (const scene::SceneError&) {
-    }
+    } catch (const scene::SceneError&) {}
 }
 
 }  // namespace sonarsim::fuzz

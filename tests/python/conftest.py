@@ -6,7 +6,6 @@ import subprocess
 from pathlib import Path
 
 import pytest
-
 from stdout_lines import wait_for_line
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -82,8 +81,13 @@ def daemon(sonarsimd, tmp_path):
             log.write_text("")
             self._logs.append((log, err))
             with open(err, "w") as err_file:
-                proc = subprocess.Popen([str(sonarsimd), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
-                                        stdout=subprocess.PIPE, stderr=err_file, text=True, bufsize=1)
+                proc = subprocess.Popen(
+                    [str(sonarsimd), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
+                    stdout=subprocess.PIPE,
+                    stderr=err_file,
+                    text=True,
+                    bufsize=1,
+                )
             self.processes.append(proc)
             try:
                 line = wait_for_line(proc, "listening on ", timeout, copy_to=log)

@@ -10,9 +10,18 @@ import numpy as np
 METRES, BITS16, GAIN, SIMPLE, BEAMS512 = 0x01, 0x02, 0x04, 0x08, 0x40
 
 
-def fire(version=1, mode=1, rate=0, flags=METRES | SIMPLE, rng=10.0, gain=50.0, sound_speed=1500.0,
-         salinity=35.0, msg_id=0x15):
-    """A SimpleFire (§2.3): v1 53 bytes (msgVersion 0, as liboculus sends), v2 89 bytes."""
+def fire(
+    version=1,
+    mode=1,
+    rate=0,
+    flags=METRES | SIMPLE,
+    rng=10.0,
+    gain=50.0,
+    sound_speed=1500.0,
+    salinity=35.0,
+    msg_id=0x15,
+):
+    """A SimpleFire (§2.3): v1 53 bytes (msgVersion 0, as older clients send), v2 89 bytes (liboculus's default)."""
     body = struct.pack("<5B4d", mode, rate, 0xFF, 127, flags, rng, gain, sound_speed, salinity)
     if version == 2:
         body += struct.pack("<9I", 0, *([0] * 8))
@@ -26,18 +35,38 @@ def decode(m):
     assert (oculus_id, msg_id) == (0x4F53, 0x23)
     assert payload + 16 == len(m)
     r = {"src": src, "dst": dst, "version": version}
-    (r["mode"], r["rate"], r["network_speed"], r["gamma"], r["flags"], r["range"], r["gain"],
-     r["sound_speed"], r["salinity"]) = struct.unpack_from("<5B4d", m, 16)
+    (
+        r["mode"],
+        r["rate"],
+        r["network_speed"],
+        r["gamma"],
+        r["flags"],
+        r["range"],
+        r["gain"],
+        r["sound_speed"],
+        r["salinity"],
+    ) = struct.unpack_from("<5B4d", m, 16)
     if version == 2:
-        (r["ping_id"], r["status"], r["frequency"], r["temperature"], r["pressure"], r["heading"], r["pitch"],
-         r["roll"], r["sound_speed_used"], r["ping_start_time"]) = struct.unpack_from("<II8d", m, 89)
+        (
+            r["ping_id"],
+            r["status"],
+            r["frequency"],
+            r["temperature"],
+            r["pressure"],
+            r["heading"],
+            r["pitch"],
+            r["roll"],
+            r["sound_speed_used"],
+            r["ping_start_time"],
+        ) = struct.unpack_from("<II8d", m, 89)
         r["data_size"], r["range_resolution"], r["n_ranges"], r["n_beams"] = struct.unpack_from("<BdHH", m, 161)
         r["image_offset"], r["image_size"], r["message_size"] = struct.unpack_from("<3I", m, 190)
         struct_size = 202
     else:
-        (r["ping_id"], r["status"], r["frequency"], r["temperature"], r["pressure"],
-         r["sound_speed_used"]) = struct.unpack_from("<II4d", m, 53)
-        r["ping_start_time"], = struct.unpack_from("<I", m, 93)
+        (r["ping_id"], r["status"], r["frequency"], r["temperature"], r["pressure"], r["sound_speed_used"]) = (
+            struct.unpack_from("<II4d", m, 53)
+        )
+        (r["ping_start_time"],) = struct.unpack_from("<I", m, 93)
         r["data_size"], r["range_resolution"], r["n_ranges"], r["n_beams"] = struct.unpack_from("<BdHH", m, 97)
         r["image_offset"], r["image_size"], r["message_size"] = struct.unpack_from("<3I", m, 110)
         struct_size = 122
@@ -51,5 +80,5 @@ def decode(m):
     assert r["message_size"] == r["image_offset"] + r["image_size"] == len(m)
     image = np.frombuffer(m, np.uint8, r["image_size"], r["image_offset"]).reshape(rows, row_bytes)
     r["gains"] = image[:, :4].copy().view("<f4")[:, 0] if gains else None
-    r["image"] = image[:, 4 * gains:].copy().view("<u2" if size == 2 else np.uint8)
+    r["image"] = image[:, 4 * gains :].copy().view("<u2" if size == 2 else np.uint8)
     return r

@@ -25,7 +25,7 @@ def ray_hit(head, b, x, y):
     along, across = dx * ux + dy * uy, dx * uy - dy * ux
     if along <= 0 or abs(across) >= POST_RADIUS:
         return None
-    return along - math.sqrt(POST_RADIUS ** 2 - across ** 2)
+    return along - math.sqrt(POST_RADIUS**2 - across**2)
 
 
 def expected_first_return(head, b, half_width, max_range):

@@ -13,8 +13,14 @@ import numpy as np
 
 
 def rotation(roll, pitch, yaw):
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
-                              math.cos(yaw), math.sin(yaw))
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
     rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
     ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
@@ -34,9 +40,11 @@ def primitive_surface(geometry, step):
     """Points about `step` m apart on the primitive's surface, in its own frame; None for a plane."""
     if geometry.find("box") is not None:
         sx, sy, sz = (float(t) for t in geometry.find("box/size").text.split())
-        faces = [(_grid(sx, step), _grid(sy, step), [-sz / 2, sz / 2]),
-                 (_grid(sx, step), [-sy / 2, sy / 2], _grid(sz, step)),
-                 ([-sx / 2, sx / 2], _grid(sy, step), _grid(sz, step))]
+        faces = [
+            (_grid(sx, step), _grid(sy, step), [-sz / 2, sz / 2]),
+            (_grid(sx, step), [-sy / 2, sy / 2], _grid(sz, step)),
+            ([-sx / 2, sx / 2], _grid(sy, step), _grid(sz, step)),
+        ]
         return np.array([(x, y, z) for xs, ys, zs in faces for x in xs for y in ys for z in zs])
     if geometry.find("cylinder") is not None:
         r = float(geometry.find("cylinder/radius").text)
@@ -46,9 +54,13 @@ def primitive_surface(geometry, step):
     if geometry.find("sphere") is not None:
         r = float(geometry.find("sphere/radius").text)
         n = max(8, int(2 * math.pi * r / step))
-        return np.array([(r * math.cos(a) * math.cos(e), r * math.sin(a) * math.cos(e), r * math.sin(e))
-                         for a in np.linspace(0, 2 * math.pi, n, endpoint=False)
-                         for e in np.linspace(-math.pi / 2, math.pi / 2, n // 2)])
+        return np.array(
+            [
+                (r * math.cos(a) * math.cos(e), r * math.sin(a) * math.cos(e), r * math.sin(e))
+                for a in np.linspace(0, 2 * math.pi, n, endpoint=False)
+                for e in np.linspace(-math.pi / 2, math.pi / 2, n // 2)
+            ]
+        )
     return None
 
 

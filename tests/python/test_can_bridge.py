@@ -24,10 +24,9 @@ import numpy as np
 import pynmea2
 import pytest
 import serial
+import sonarsim
 from nmea2000 import NMEA2000Decoder, State, create_encoder
 from nmea2000.input_formats import N2KFormat
-
-import sonarsim
 from sonarsim_can import node, pose
 from sonarsim_can.bridge import Bridge, Options
 from sonarsim_can.depth import Reading, SentenceReader
@@ -84,9 +83,16 @@ def name_fields(name):
     def bits(offset, length):
         return (name >> offset) & ((1 << length) - 1)
 
-    return {"unique": bits(0, 21), "manufacturer": bits(21, 11), "instance": bits(32, 8),
-            "function": bits(40, 8), "class": bits(49, 7), "system": bits(56, 4), "industry": bits(60, 3),
-            "aac": bits(63, 1)}
+    return {
+        "unique": bits(0, 21),
+        "manufacturer": bits(21, 11),
+        "instance": bits(32, 8),
+        "function": bits(40, 8),
+        "class": bits(49, 7),
+        "system": bits(56, 4),
+        "industry": bits(60, 3),
+        "aac": bits(63, 1),
+    }
 
 
 # ---------------------------------------------------------------- codec: PGN 128267
@@ -117,13 +123,16 @@ def test_water_depth_resolutions_and_a_negative_offset():
 def test_what_is_missing_or_out_of_range_is_sent_as_not_available():
     # N2K "data not available" is all bits set, 0x7FFF for a signed field (canboat).
     assert bytes(encode(node.water_depth(1, None, None, None, source=1))[0].data) == bytes.fromhex(
-        "01 FF FF FF FF FF 7F FF")
+        "01 FF FF FF FF FF 7F FF"
+    )
     # −1 m of depth, a 40 m offset (beyond ±32.767 m) and a NaN range cannot be sent.
     assert bytes(encode(node.water_depth(2, -1.0, 40.0, float("nan"), source=1))[0].data) == bytes.fromhex(
-        "02 FF FF FF FF FF 7F FF")
+        "02 FF FF FF FF FF 7F FF"
+    )
     # Only the field at fault is lost.
     assert bytes(encode(node.water_depth(3, 2.0, 40.0, 20.0, source=1))[0].data) == bytes.fromhex(
-        "03 C8 00 00 00 FF 7F 02")
+        "03 C8 00 00 00 FF 7F 02"
+    )
 
 
 def test_the_sid_counts_0_to_252_and_wraps():
@@ -229,9 +238,13 @@ def rz(a):
 
 def matrix(q):
     w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def pose3_matrix(rpy):
@@ -265,21 +278,26 @@ def test_bow_up_and_starboard_down():
 
 def test_the_conversion_is_the_readmes_matrix_formula():
     rng = np.random.default_rng(7)
-    for heading, pitch, roll in zip(rng.uniform(0, 2 * math.pi, 50), rng.uniform(-1.4, 1.4, 50),
-                                    rng.uniform(-math.pi, math.pi, 50)):
+    for heading, pitch, roll in zip(
+        rng.uniform(0, 2 * math.pi, 50), rng.uniform(-1.4, 1.4, 50), rng.uniform(-math.pi, math.pi, 50)
+    ):
         assert pose3_matrix(pose.enu_rpy(heading, pitch, roll)) == pytest.approx(
-            enu_of(heading, pitch, roll), abs=1e-12)
+            enu_of(heading, pitch, roll), abs=1e-12
+        )
         assert pose.ned_attitude(pose.enu_rpy(heading, pitch, roll)) == pytest.approx((heading, pitch, roll))
 
 
-@pytest.mark.parametrize("lat0, lon0, dlat, dlon, east, north", [
-    # Lengths of a degree on WGS 84 (Wikipedia, "Latitude" and "Longitude", their tables): of latitude
-    # at the equator 110 574 m, of longitude at the equator 111 320 m and at 60° 55 800 m. Over 0.001°
-    # the tangent plane departs from them by well under a millimetre.
-    (0.0, 0.0, 0.001, 0.0, 0.0, 110.574),
-    (0.0, 10.0, 0.0, 0.001, 111.320, 0.0),
-    (60.0, -3.0, 0.0, -0.001, -55.800, 0.0),
-])
+@pytest.mark.parametrize(
+    "lat0, lon0, dlat, dlon, east, north",
+    [
+        # Lengths of a degree on WGS 84 (Wikipedia, "Latitude" and "Longitude", their tables): of latitude
+        # at the equator 110 574 m, of longitude at the equator 111 320 m and at 60° 55 800 m. Over 0.001°
+        # the tangent plane departs from them by well under a millimetre.
+        (0.0, 0.0, 0.001, 0.0, 0.0, 110.574),
+        (0.0, 10.0, 0.0, 0.001, 111.320, 0.0),
+        (60.0, -3.0, 0.0, -0.001, -55.800, 0.0),
+    ],
+)
 def test_latitude_and_longitude_become_east_and_north(lat0, lon0, dlat, dlon, east, north):
     assert pose.geodetic_to_enu(lat0 + dlat, lon0 + dlon, lat0, lon0) == pytest.approx((east, north), abs=1e-3)
 
@@ -406,8 +424,11 @@ def test_noise_and_bad_checksums_are_no_readings():
 
 def start_bus(links):
     """sonarsim-slcan-bus with a port at each of `links`, once it is ready."""
-    proc = subprocess.Popen([PYTHON, "-m", "sonarsim_can.slcan_bus", *(a for link in links for a in ("--link", link))],
-                            stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [PYTHON, "-m", "sonarsim_can.slcan_bus", *(a for link in links for a in ("--link", link))],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         wait_for_line(proc, "slcan bus ready", 10)
     except BaseException:
@@ -587,10 +608,29 @@ def bridge(tmp_path):
 
     def start(channel, daemon, depth_from, *args):
         log = tmp_path / f"bridge-{len(started)}.log"
-        proc = subprocess.Popen([PYTHON, "-m", "sonarsim_can", "--daemon", daemon, "--depth-from", depth_from,
-                                 "--interface", "slcan", "--channel", str(channel), "--heartbeat", "1",
-                                 "--state", str(tmp_path / "state.json"), *map(str, args)],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        proc = subprocess.Popen(
+            [
+                PYTHON,
+                "-m",
+                "sonarsim_can",
+                "--daemon",
+                daemon,
+                "--depth-from",
+                depth_from,
+                "--interface",
+                "slcan",
+                "--channel",
+                str(channel),
+                "--heartbeat",
+                "1",
+                "--state",
+                str(tmp_path / "state.json"),
+                *map(str, args),
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
         started.append((proc, log))
         try:
             wait_for_line(proc, "node at address", 30, copy_to=log)
@@ -630,7 +670,7 @@ def test_the_bridge_claims_announces_and_sends_the_sounders_depth(can_bus, bus_n
     # Product information, a fast packet: its frames count up, the first gives the length.
     info, j = bus_node.expect(lambda m: m.PGN == 126996, after=i)
     assert info.source == BRIDGE_ADDRESS and fields(info)["modelId"] == "sonarsim-can"
-    raw = [m for _, m, _ in bus_node.frames[i + 1: j + 1] if split_id(m.arbitration_id)[1] == 126996]
+    raw = [m for _, m, _ in bus_node.frames[i + 1 : j + 1] if split_id(m.arbitration_id)[1] == 126996]
     assert len(raw) == 20 and raw[0].data[1] == 134
     assert [m.data[0] & 0x1F for m in raw] == list(range(20))
     assert len({m.data[0] >> 5 for m in raw}) == 1
@@ -653,8 +693,9 @@ def test_the_bridge_claims_announces_and_sends_the_sounders_depth(can_bus, bus_n
         m, k = bus_node.expect(lambda m: m.PGN == 126993, after=k + 1, timeout=3)
         beats.append((bus_node.frames[k][0], fields(m)))
     assert [b["dataTransmitOffset"] for _, b in beats] == [1.0] * 3
-    assert [b["sequenceCounter"] for _, b in beats] == list(range(beats[0][1]["sequenceCounter"],
-                                                                 beats[0][1]["sequenceCounter"] + 3))
+    assert [b["sequenceCounter"] for _, b in beats] == list(
+        range(beats[0][1]["sequenceCounter"], beats[0][1]["sequenceCounter"] + 3)
+    )
     # Not faster than the interval (how much later they come is the machine's).
     assert all(t1 - t0 > 0.5 for (t0, _), (t1, _) in zip(beats, beats[1:])), beats
 
@@ -722,9 +763,12 @@ def ping_pose(url, token=None):
     with sonarsim.Client(url, token=token) as c:
         frame = c.ping()
         mount = c.config().mount
-    return (np.array(frame.position), matrix(frame.orientation_wxyz),
-            np.array([mount.position.x, mount.position.y, mount.position.z]),
-            matrix((mount.orientation.w, mount.orientation.x, mount.orientation.y, mount.orientation.z)))
+    return (
+        np.array(frame.position),
+        matrix(frame.orientation_wxyz),
+        np.array([mount.position.x, mount.position.y, mount.position.z]),
+        matrix((mount.orientation.w, mount.orientation.x, mount.orientation.y, mount.orientation.z)),
+    )
 
 
 def wait_for_pose(url, expected_t, expected_r, timeout=10.0, token=None):
@@ -806,11 +850,15 @@ def test_bad_input_on_the_bus_is_ignored_and_the_bridge_keeps_serving(can_bus, b
     raw.write(b"C\rS5\rO\r")
     turn = attitude_frame(0.0, math.radians(20), 0.0)  # heading north, bow 20° up
     for line in [
-        b"garbage\r", b"T0DF50B2\r", b"T0DF50B238007701\r", b"\xff\xfe\r",  # refused by the bus (BELL)
+        b"garbage\r",
+        b"T0DF50B2\r",
+        b"T0DF50B238007701\r",
+        b"\xff\xfe\r",  # refused by the bus (BELL)
         slcan_line(127257, turn[:3], 50, 2),  # truncated: 3 of its 8 bytes
         slcan_line(127257, b"", 50, 2),
         slcan_line(0x1FF00 | 0x42, bytes(8), 50),  # a PGN canboat does not know
-        b"t12380102030405060708\r", b"R0DF50B238\r",  # an 11-bit frame, a remote frame
+        b"t12380102030405060708\r",
+        b"R0DF50B238\r",  # an 11-bit frame, a remote frame
     ]:
         raw.write(line)
     # Fast packets from another node: out of order and a frame short, one that never goes on, one
@@ -913,16 +961,19 @@ def test_the_bridge_reopens_its_port_when_the_adapter_comes_back(tmp_path, bridg
         stop(bus)
 
 
-@pytest.mark.parametrize("args, complaint", [
-    (["--address", "254"], "--address: '254': an address must be within [0, 253]"),  # 254: the null address
-    (["--origin", "91,0"], "--origin: '91,0': latitude within ±90°"),
-    (["--origin", "43.3"], "--origin: '43.3': expected LAT,LON in degrees"),
-    (["--depth-from", "udp://127.0.0.1:10110"], "--depth-from: 'udp://127.0.0.1:10110': expected tcp://HOST:PORT"),
-    (["--daemon", "http://x"], "--daemon: 'http://x': expected tcp://HOST:PORT or serial://"),
-    (["--heartbeat", "70"], "--heartbeat: '70': the interval must be within [0.1, 65.532]"),
-    (["--pose-rate", "nan"], "--pose-rate: 'nan': the rate must be within"),
-    (["--token-file", "/nonexistent/token"], "--token-file /nonexistent/token: No such file or directory"),
-])
+@pytest.mark.parametrize(
+    "args, complaint",
+    [
+        (["--address", "254"], "--address: '254': an address must be within [0, 253]"),  # 254: the null address
+        (["--origin", "91,0"], "--origin: '91,0': latitude within ±90°"),
+        (["--origin", "43.3"], "--origin: '43.3': expected LAT,LON in degrees"),
+        (["--depth-from", "udp://127.0.0.1:10110"], "--depth-from: 'udp://127.0.0.1:10110': expected tcp://HOST:PORT"),
+        (["--daemon", "http://x"], "--daemon: 'http://x': expected tcp://HOST:PORT or serial://"),
+        (["--heartbeat", "70"], "--heartbeat: '70': the interval must be within [0.1, 65.532]"),
+        (["--pose-rate", "nan"], "--pose-rate: 'nan': the rate must be within"),
+        (["--token-file", "/nonexistent/token"], "--token-file /nonexistent/token: No such file or directory"),
+    ],
+)
 def test_bad_arguments_exit_2_naming_the_option(args, complaint):
     r = subprocess.run([PYTHON, "-m", "sonarsim_can", *args], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and complaint in r.stderr, r.stderr

@@ -8,7 +8,6 @@ import subprocess
 
 import numpy as np
 import pytest
-
 from sonarsim import read_frame
 
 WALL = (
@@ -59,8 +58,28 @@ def test_the_npy_file_is_standard_numpy_with_documented_header(sonarsimd, run, t
 
 def test_flags_override_the_config_and_put_the_wall_in_its_bin(sonarsimd, run, tmp_path, world):
     out = tmp_path / "wall.npy"
-    p = run(sonarsimd, "--scene", world(WALL), "--once", "--out", out, "--pose", "0,0,0,0,0,0",
-            "--fov-deg", 2, "--aperture-deg", 2, "--beams", 1, "--bins", 500, "--min-range", 0, "--max-range", 50)
+    p = run(
+        sonarsimd,
+        "--scene",
+        world(WALL),
+        "--once",
+        "--out",
+        out,
+        "--pose",
+        "0,0,0,0,0,0",
+        "--fov-deg",
+        2,
+        "--aperture-deg",
+        2,
+        "--beams",
+        1,
+        "--bins",
+        500,
+        "--min-range",
+        0,
+        "--max-range",
+        50,
+    )
     assert p.returncode == 0, p.stderr
     frame = read_frame(out)
     # The wall face is 20.05 m ahead: bin 200 covers 20.0–20.1 m.
@@ -70,9 +89,26 @@ def test_flags_override_the_config_and_put_the_wall_in_its_bin(sonarsimd, run, t
 def test_help_lists_every_flag(sonarsimd, run):
     p = run(sonarsimd, "--help")
     assert p.returncode == 0
-    for flag in ["--config", "--scene", "--once", "--out", "--gl", "--pose", "--mount", "--fov-deg",
-                 "--aperture-deg", "--beams", "--bins", "--min-range", "--max-range", "--sound-speed",
-                 "--render-size", "--resource-path", "--shader-dir", "--version"]:
+    for flag in [
+        "--config",
+        "--scene",
+        "--once",
+        "--out",
+        "--gl",
+        "--pose",
+        "--mount",
+        "--fov-deg",
+        "--aperture-deg",
+        "--beams",
+        "--bins",
+        "--min-range",
+        "--max-range",
+        "--sound-speed",
+        "--render-size",
+        "--resource-path",
+        "--shader-dir",
+        "--version",
+    ]:
         assert flag in p.stdout, flag
 
 
@@ -114,7 +150,9 @@ def test_auto_falls_back_to_the_osmesa_build_when_egl_fails(sonarsimd, tmp_path)
     # without libEGL_mesa; --gl auto then runs sonarsimd-osmesa.
     env = dict(os.environ, __EGL_VENDOR_LIBRARY_FILENAMES=str(tmp_path / "no-vendor.json"))
     out = tmp_path / "f.npy"
-    p = subprocess.run([str(sonarsimd), "--once", "--out", str(out)], capture_output=True, text=True, env=env, timeout=120)
+    p = subprocess.run(
+        [str(sonarsimd), "--once", "--out", str(out)], capture_output=True, text=True, env=env, timeout=120
+    )
     assert p.returncode == 0, p.stderr
     assert "no EGL context (egl-surfaceless:" in p.stderr
     assert "GL backend: osmesa" in p.stdout
@@ -164,8 +202,10 @@ def test_malformed_sdf_is_named(sonarsimd, run, tmp_path):
 
 
 def test_a_missing_mesh_is_named(sonarsimd, run, world):
-    sdf = world('<model name="wreck"><static>true</static><link name="hull"><visual name="v"><geometry>'
-                "<mesh><uri>meshes/hull.dae</uri></mesh></geometry></visual></link></model>")
+    sdf = world(
+        '<model name="wreck"><static>true</static><link name="hull"><visual name="v"><geometry>'
+        "<mesh><uri>meshes/hull.dae</uri></mesh></geometry></visual></link></model>"
+    )
     p = run(sonarsimd, "--once", "--scene", sdf)
     assert p.returncode == 3
     assert "wreck::hull::v: mesh not found: 'meshes/hull.dae'" in p.stderr

@@ -14,7 +14,6 @@ import cobs.cobs
 import crc32c
 import numpy as np
 import pytest
-
 import sonarsim
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
@@ -157,11 +156,13 @@ def test_configure_changes_the_frame_and_invalid_values_are_named(daemon):
         nz = frame.codes > 0
         db = 10 * np.log10(frame.data[nz])
         assert np.all((db >= -90 - 1e-3) & (db <= -30 + 1e-3))
-        for fields, text in [({"bins": 0}, "bins: must be within [1, 16384], got 0"),
-                             ({"min_range": -1.0}, "min_range: must be a finite range >= 0 m"),
-                             ({"fov": 0.0}, "fov_deg: must be within [0.1, 360] degrees, got 0"),
-                             ({"max_range": 0.2}, "max_range: must be greater than min_range"),
-                             ({"db_max": -95.0}, "db_max: must be finite and above db_min")]:
+        for fields, text in [
+            ({"bins": 0}, "bins: must be within [1, 16384], got 0"),
+            ({"min_range": -1.0}, "min_range: must be a finite range >= 0 m"),
+            ({"fov": 0.0}, "fov_deg: must be within [0.1, 360] degrees, got 0"),
+            ({"max_range": 0.2}, "max_range: must be greater than min_range"),
+            ({"db_max": -95.0}, "db_max: must be finite and above db_min"),
+        ]:
             with pytest.raises(sonarsim.ServerError) as e:
                 c.configure(**fields)
             assert e.value.code == pb.ERROR_CODE_INVALID_CONFIG and text in e.value.text
@@ -236,15 +237,23 @@ def test_a_client_that_does_not_read_loses_old_frames_not_new_ones(daemon):
     sock.close()
 
 
-@pytest.mark.parametrize("name, data, code, text, closes", [
-    ("bad magic", b"XX\x01\x00\x00\x00\x00\x00", pb.ERROR_CODE_BAD_MAGIC, "bad magic 0x58 0x58", True),
-    ("4 GiB length", b"SN\x01\x00\xff\xff\xff\xff", pb.ERROR_CODE_FRAME_TOO_LONG,
-     "frame length 4294967295 exceeds the limit of 1048576 bytes", True),
-    ("other version", b"SN\x07\x00\x00\x00\x00\x00", pb.ERROR_CODE_UNSUPPORTED_VERSION, "framing version 7", True),
-    ("wrong CRC", None, pb.ERROR_CODE_BAD_CRC, "CRC-32C mismatch", True),
-    ("malformed payload", None, pb.ERROR_CODE_MALFORMED_MESSAGE, "is not a valid Envelope", False),
-    ("unknown message", None, pb.ERROR_CODE_UNKNOWN_MESSAGE, "Envelope field 99", False),
-])
+@pytest.mark.parametrize(
+    "name, data, code, text, closes",
+    [
+        ("bad magic", b"XX\x01\x00\x00\x00\x00\x00", pb.ERROR_CODE_BAD_MAGIC, "bad magic 0x58 0x58", True),
+        (
+            "4 GiB length",
+            b"SN\x01\x00\xff\xff\xff\xff",
+            pb.ERROR_CODE_FRAME_TOO_LONG,
+            "frame length 4294967295 exceeds the limit of 1048576 bytes",
+            True,
+        ),
+        ("other version", b"SN\x07\x00\x00\x00\x00\x00", pb.ERROR_CODE_UNSUPPORTED_VERSION, "framing version 7", True),
+        ("wrong CRC", None, pb.ERROR_CODE_BAD_CRC, "CRC-32C mismatch", True),
+        ("malformed payload", None, pb.ERROR_CODE_MALFORMED_MESSAGE, "is not a valid Envelope", False),
+        ("unknown message", None, pb.ERROR_CODE_UNKNOWN_MESSAGE, "Envelope field 99", False),
+    ],
+)
 def test_bad_frames_get_an_error_and_others_are_still_served(daemon, name, data, code, text, closes):
     url = daemon()
     bystander = sonarsim.Client(url)
@@ -289,7 +298,9 @@ def test_invalid_values_are_named_and_the_connection_goes_on(daemon):
     raw.send(envelope(request_id=8, sonar_frame=pb.SonarFrame()))
     assert_error(raw.receive(), pb.ERROR_CODE_NOT_SUPPORTED, "SonarFrame is sent by servers, not to them")
     raw.send(envelope(request_id=9, subscribe=pb.Subscribe(rate=-1, mode=pb.STREAM_MODE_REALTIME)))
-    assert_error(raw.receive(), pb.ERROR_CODE_INVALID_CONFIG, "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz")
+    assert_error(
+        raw.receive(), pb.ERROR_CODE_INVALID_CONFIG, "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz"
+    )
     # The NaN pose was not taken: the vehicle is where the config put it.
     raw.send(envelope(request_id=10, ping_request=pb.PingRequest()))
     assert raw.receive().sonar_frame.sonar_pose.position.z == pytest.approx(5.2)
@@ -301,15 +312,20 @@ def test_invalid_values_are_named_and_the_connection_goes_on(daemon):
 def test_another_major_version_is_refused_and_closed(daemon):
     raw = Raw(daemon())
     raw.send(envelope(request_id=3, hello=pb.Hello(protocol_major=2)))
-    assert_error(raw.receive(), pb.ERROR_CODE_UNSUPPORTED_VERSION, f"protocol 2.x is not served; this server speaks 1.{pb.PROTOCOL_MINOR}")
+    assert_error(
+        raw.receive(),
+        pb.ERROR_CODE_UNSUPPORTED_VERSION,
+        f"protocol 2.x is not served; this server speaks 1.{pb.PROTOCOL_MINOR}",
+    )
     assert raw.closed_by_peer()
 
 
 def test_too_many_queued_pings_are_busy(daemon):
     raw = Raw(daemon())
     # One write, so that the daemon reads all 20 before any frame is done.
-    raw.send_bytes(b"".join(wire.encode_frame(envelope(request_id=i + 1, ping_request=pb.PingRequest()))
-                            for i in range(20)))
+    raw.send_bytes(
+        b"".join(wire.encode_frame(envelope(request_id=i + 1, ping_request=pb.PingRequest())) for i in range(20))
+    )
     replies = {r.request_id: r for r in (raw.receive() for _ in range(20))}
     assert all(replies[i].HasField("sonar_frame") for i in range(1, 9))
     for i in range(9, 21):

@@ -23,7 +23,6 @@ from pathlib import Path, PurePosixPath
 
 import pytest
 import yaml
-
 from conftest import BUILD, ROOT
 from stdout_lines import wait_for_line
 
@@ -34,6 +33,7 @@ PORT = "4750"  # the image's port, in its ENTRYPOINT and HEALTHCHECK
 
 
 # --- the Dockerfile --------------------------------------------------------------------------------------------
+
 
 @dataclass
 class Instruction:
@@ -46,7 +46,7 @@ class Instruction:
         flags, rest = {}, self.args
         while m := re.match(r"--([\w-]+)=(\S+)\s+", rest):
             flags[m.group(1)] = m.group(2)
-            rest = rest[m.end():]
+            rest = rest[m.end() :]
         return flags, rest
 
     def words(self) -> list[str]:
@@ -187,8 +187,7 @@ def test_every_path_a_run_names_was_copied_into_its_stage_and_exists():
     for stage in STAGES:
         placed = copied_files(stage)
         for i, word, path in run_paths(stage):
-            repo = next((r / path.relative_to(c) for c, r in placed.items() if path == c or c in path.parents),
-                        None)
+            repo = next((r / path.relative_to(c) for c, r in placed.items() if path == c or c in path.parents), None)
             assert repo is not None, f"{DOCKERFILE}:{i.line}: RUN names {word}, which no COPY put at {path}"
             assert repo.exists(), f"{DOCKERFILE}:{i.line}: RUN names {word}: {repo} does not exist"
             if repo.suffix == ".sh":
@@ -198,8 +197,9 @@ def test_every_path_a_run_names_was_copied_into_its_stage_and_exists():
 
 
 def test_the_build_stage_installs_packages_with_the_makefiles_command():
-    dry = subprocess.run(["make", "-s", "-n", "-C", str(ROOT), "apt-deps"], capture_output=True, text=True,
-                         env=_make_env(), timeout=60)
+    dry = subprocess.run(
+        ["make", "-s", "-n", "-C", str(ROOT), "apt-deps"], capture_output=True, text=True, env=_make_env(), timeout=60
+    )
     assert dry.returncode == 0, dry.stderr
     recipe = dry.stdout.strip()
     assert recipe == "docker/apt-deps.sh docker/debian-packages.txt"
@@ -249,7 +249,7 @@ def test_every_compose_mount_exists_and_holds_what_the_image_reads_there():
                 assert host.exists(), f"{COMPOSE}: service {name} mounts {source}, which does not exist"
                 for a in arguments:
                     if a.startswith(target + "/"):
-                        assert (host / a[len(target) + 1:]).exists(), f"the image reads {a}; {host} lacks it"
+                        assert (host / a[len(target) + 1 :]).exists(), f"the image reads {a}; {host} lacks it"
             else:
                 assert source in COMPOSE_FILE.get("volumes", {}), f"{COMPOSE}: volume {source} is not declared"
 
@@ -263,6 +263,7 @@ def test_the_compose_client_waits_until_the_daemon_is_healthy():
 
 # --- the package lists -----------------------------------------------------------------------------------------
 
+
 def read_list(path: Path) -> list[str]:
     return [w for line in path.read_text().splitlines() for w in line.split("#", 1)[0].split()]
 
@@ -271,13 +272,15 @@ def read_list(path: Path) -> list[str]:
 def test_runtime_packages_are_debian_packages():
     packages = read_list(RUNTIME_PACKAGES)
     assert packages
-    shown = subprocess.run(["apt-cache", "show", "--no-all-versions", *packages], capture_output=True,
-                           text=True, timeout=60)
+    shown = subprocess.run(
+        ["apt-cache", "show", "--no-all-versions", *packages], capture_output=True, text=True, timeout=60
+    )
     names = set(re.findall(r"^Package: (\S+)$", shown.stdout, re.M))
     assert names == set(packages), f"unknown to apt: {sorted(set(packages) - names)}\n{shown.stderr}"
 
 
 # --- the installed daemon, run as the image runs it ------------------------------------------------------------
+
 
 def _make_env() -> dict[str, str]:
     # This may run under `make test`; a nested make must not join its jobserver or inherit its flags.
@@ -300,7 +303,7 @@ def image_argv(installed_prefix: Path, config: Path, command: list[str] | None =
     mapped = [str(installed_prefix / "bin" / "sonarsimd")]
     for a in argv[1:]:
         a = a.replace(f":{PORT}", ":0")
-        mapped.append(str(config) + a[len("/config"):] if a.startswith("/config/") else a)
+        mapped.append(str(config) + a[len("/config") :] if a.startswith("/config/") else a)
     return mapped
 
 
@@ -331,23 +334,35 @@ def installed(tmp_path_factory):
         pytest.fail(f"{BUILD} is not configured; run `make build`")
     root = tmp_path_factory.mktemp("image")
     prefix = root / IMAGE_PREFIX.lstrip("/")
-    done = subprocess.run(make_install_argv(BUILD, prefix), capture_output=True, text=True,
-                          env=_make_env(), timeout=600)
+    done = subprocess.run(
+        make_install_argv(BUILD, prefix), capture_output=True, text=True, env=_make_env(), timeout=600
+    )
     assert done.returncode == 0, done.stdout + done.stderr
 
     copy = next(i for i in RUNTIME.all("COPY") if i.words()[-1] == "/config/")
     source = copy.words()[0]
     assert source.startswith(IMAGE_PREFIX + "/"), f"{DOCKERFILE}:{copy.line}: {source}"
     config = root / "config"
-    shutil.copytree(prefix / source[len(IMAGE_PREFIX) + 1:], config)
+    shutil.copytree(prefix / source[len(IMAGE_PREFIX) + 1 :], config)
 
-    proc = subprocess.Popen(image_argv(prefix, config), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            text=True, bufsize=1, env={**os.environ, "HOME": str(root)})
+    proc = subprocess.Popen(
+        image_argv(prefix, config),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        bufsize=1,
+        env={**os.environ, "HOME": str(root)},
+    )
     try:
         line = wait_for_line(proc, "listening on ", 120, copy_to=root / "sonarsimd.out")
         port = line.rsplit(":", 1)[1].strip()
-        maps = sorted({ln.split(None, 5)[5] for ln in Path(f"/proc/{proc.pid}/maps").read_text().splitlines()
-                       if len(ln.split(None, 5)) == 6})
+        maps = sorted(
+            {
+                ln.split(None, 5)[5]
+                for ln in Path(f"/proc/{proc.pid}/maps").read_text().splitlines()
+                if len(ln.split(None, 5)) == 6
+            }
+        )
         yield Installed(prefix, config, f"tcp://127.0.0.1:{port}", maps)
     except (TimeoutError, EOFError) as e:
         proc.kill()
@@ -364,8 +379,7 @@ def installed(tmp_path_factory):
 
 def sonarsim_cli(*args: str, timeout: float = 60) -> subprocess.CompletedProcess:
     """The Python client's CLI, as the image's venv runs it."""
-    return subprocess.run([sys.executable, "-m", "sonarsim", *args], capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run([sys.executable, "-m", "sonarsim", *args], capture_output=True, text=True, timeout=timeout)
 
 
 def healthcheck_argv() -> list[str]:
@@ -392,8 +406,7 @@ def test_the_installed_daemon_reads_its_installed_shaders(installed, tmp_path):
     missing = copy / "share" / "sonarsim" / "shaders" / "gbuffer.frag"
     missing.unlink()
     # --once: one frame and exit, so that a daemon that found shaders elsewhere ends too.
-    done = subprocess.run([*image_argv(copy, installed.config), "--once"], capture_output=True, text=True,
-                          timeout=120)
+    done = subprocess.run([*image_argv(copy, installed.config), "--once"], capture_output=True, text=True, timeout=120)
     assert done.returncode != 0
     assert f"shader not found: {missing}" in done.stdout + done.stderr
 
@@ -403,8 +416,10 @@ def test_the_compose_client_command_records_from_the_image_command(installed, tm
 
     client = SERVICES["client"]
     assert client["entrypoint"] == ["sonarsim"]
-    args = [a.replace(f"tcp://sonarsimd:{PORT}", installed.url).replace("/recordings/", f"{tmp_path}/")
-            for a in client["command"]]
+    args = [
+        a.replace(f"tcp://sonarsimd:{PORT}", installed.url).replace("/recordings/", f"{tmp_path}/")
+        for a in client["command"]
+    ]
     done = sonarsim_cli(*args, timeout=120)
     assert done.returncode == 0, done.stderr
     frames = int(client["command"][client["command"].index("--frames") + 1])
@@ -443,7 +458,9 @@ def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed
     def local(a: str) -> str:
         return a.replace(f"/run/secrets/{secret}", str(token)).replace("/recordings/", f"{tmp_path}/")
 
-    argv = image_argv(installed.prefix, installed.config, [local(a) for a in OVERLAY["services"]["sonarsimd"]["command"]])
+    argv = image_argv(
+        installed.prefix, installed.config, [local(a) for a in OVERLAY["services"]["sonarsimd"]["command"]]
+    )
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
     try:
         url = "tcp://127.0.0.1:" + wait_for_line(proc, "listening on ", 120).rsplit(":", 1)[1].strip()
@@ -454,7 +471,7 @@ def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed
         assert sum(1 for _ in recorded) == int(args[args.index("--frames") + 1])
         # The same command without the token is refused: the overlay's stream is control.
         i = args.index("--token-file")
-        refused = sonarsim_cli(*args[:i], *args[i + 2:], timeout=120)
+        refused = sonarsim_cli(*args[:i], *args[i + 2 :], timeout=120)
         assert refused.returncode != 0 and "ERROR_CODE_UNAUTHORIZED" in refused.stderr, refused.stderr
     finally:
         proc.terminate()
@@ -463,8 +480,10 @@ def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed
 
 # --- the runtime libraries -------------------------------------------------------------------------------------
 
+
 def owners(paths: list[str]) -> dict[str, set[str]]:
     """The Debian packages that ship each path; merged /usr means dpkg may know it under /lib or /usr/lib."""
+
     def spellings(p: str) -> list[str]:
         real = os.path.realpath(p)
         out = []
@@ -517,15 +536,17 @@ def needed_files(installed: Installed) -> list[str]:
     (Mesa's EGL vendor and driver come by dlopen), and the client's interpreter and standard library."""
     libs = set()
     for exe in ("sonarsimd", "sonarsimd-osmesa"):
-        listed = subprocess.run(["ldd", str(installed.prefix / "bin" / exe)], capture_output=True, text=True,
-                                timeout=60)
+        listed = subprocess.run(
+            ["ldd", str(installed.prefix / "bin" / exe)], capture_output=True, text=True, timeout=60
+        )
         assert listed.returncode == 0 and "not found" not in listed.stdout, listed.stdout + listed.stderr
         libs |= set(re.findall(r"=> (/\S+)", listed.stdout))
     libs |= {m for m in installed.maps if re.search(r"\.so(\.|$)", m) and not m.startswith(str(installed.prefix))}
     python = shutil.which("python3", path="/usr/bin")
     assert python, "/usr/bin/python3 is missing (the build list's python3)"
-    stdlib = subprocess.run([python, "-c", "import argparse; print(argparse.__file__)"], capture_output=True,
-                            text=True, timeout=60).stdout.strip()
+    stdlib = subprocess.run(
+        [python, "-c", "import argparse; print(argparse.__file__)"], capture_output=True, text=True, timeout=60
+    ).stdout.strip()
     return sorted(libs | {python, stdlib})
 
 

@@ -13,14 +13,13 @@ import sys
 import cv2
 import numpy as np
 import pytest
-
 import sonarsim
+from post_grid import INNER_RING, bearing, expected_first_return
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim.client import ping_rate
 from sonarsim.fan import fan_layout
 from sonarsim.frame import Frame
 from sonarsim.scan import Scan
-from post_grid import INNER_RING, bearing, expected_first_return
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, "scenes", "demo_msis", "sonar.yaml")
@@ -100,8 +99,10 @@ def test_a_full_turn_steps_the_head_and_shows_the_posts_where_they_stand(msis):
             checked.append(round(math.degrees(float(f.azimuths[0])) / 1.8))
     assert len(checked) > 150
     for x, y in INNER_RING:  # every post of the inner ring is seen on its own bearing
-        assert round(math.degrees(bearing(head, x, y)) / 1.8) in checked or \
-            round(math.degrees(bearing(head, x, y)) / 1.8) - 1 in checked
+        assert (
+            round(math.degrees(bearing(head, x, y)) / 1.8) in checked
+            or round(math.degrees(bearing(head, x, y)) / 1.8) - 1 in checked
+        )
 
 
 def test_a_stream_steps_the_head_from_ping_to_ping(msis):
@@ -113,6 +114,7 @@ def test_a_stream_steps_the_head_from_ping_to_ping(msis):
         if len(frames) == 12:
             break
     msis.unsubscribe("msis")
+
     # −9° to 9° in 1.8° steps is 10 steps: out and back (0, 1, …, 10, 9, …, 1, 0, 1, …), each end
     # pinged once per turn-around. The scan restarted at ping 0 (no ping before it), and a slow
     # reader may miss frames, so each frame is checked by its own ping number.
@@ -158,14 +160,25 @@ def test_a_vehicle_moving_during_the_scan_distorts_it(msis):
 
 
 def one_beam_frame(azimuth, value, bins=4):
-    return Frame(data=np.full((1, bins), value, np.float32), azimuths=np.array([azimuth]),
-                 ranges=np.arange(bins) + 0.5, ping_number=0, stamp=0.0, sound_speed=1500.0,
-                 beam_width=0.05, aperture=0.6, bin_length=1.0, position=(0, 0, 0), orientation_wxyz=(1, 0, 0, 0))
+    return Frame(
+        data=np.full((1, bins), value, np.float32),
+        azimuths=np.array([azimuth]),
+        ranges=np.arange(bins) + 0.5,
+        ping_number=0,
+        stamp=0.0,
+        sound_speed=1500.0,
+        beam_width=0.05,
+        aperture=0.6,
+        bin_length=1.0,
+        position=(0, 0, 0),
+        orientation_wxyz=(1, 0, 0, 0),
+    )
 
 
 def msis_config(**fields):
-    c = pb.SonarConfig(name="m", type=pb.SONAR_TYPE_MSIS, sector_start=-math.pi, sector_stop=math.pi,
-                       scan_mode=pb.SCAN_MODE_CONTINUOUS)
+    c = pb.SonarConfig(
+        name="m", type=pb.SONAR_TYPE_MSIS, sector_start=-math.pi, sector_stop=math.pi, scan_mode=pb.SCAN_MODE_CONTINUOUS
+    )
     for k, v in fields.items():
         setattr(c, k, v)
     return c
@@ -182,8 +195,14 @@ def test_a_scan_keeps_the_latest_line_of_each_head_angle():
     assert whole.azimuths == pytest.approx([-math.pi, -math.pi / 2, 0, math.pi / 2])
     assert whole.beam_width == pytest.approx(math.pi / 2)  # the fan covers the circle
     # A sector of 45° in 10° steps: positions −20°, −10°, …, 20°; pings beyond it go to the ends.
-    sector = Scan(msis_config(step=math.radians(10), scan_mode=pb.SCAN_MODE_SECTOR,
-                              sector_start=math.radians(-20), sector_stop=math.radians(25)))
+    sector = Scan(
+        msis_config(
+            step=math.radians(10),
+            scan_mode=pb.SCAN_MODE_SECTOR,
+            sector_start=math.radians(-20),
+            sector_stop=math.radians(25),
+        )
+    )
     assert sector.slots == 5
     assert [sector.slot(math.radians(a)) for a in (-20, -11, 0, 20, 24)] == [0, 1, 2, 4, 4]
     with pytest.raises(ValueError, match="is not an MSIS"):
@@ -197,8 +216,25 @@ def test_view_draws_a_whole_scan_with_the_posts_in_it(daemon, tmp_path):
         assert config.max_range == MAX_RANGE
         layout = fan_layout(Scan(config).add(c.ping("msis")), size=600, labels=False)
     out = tmp_path / "scan.png"
-    r = subprocess.run([sys.executable, "-m", "sonarsim", "view", url, "--out", str(out), "--size", "600",
-                        "--mode", "fast", "--no-grid"], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sonarsim",
+            "view",
+            url,
+            "--out",
+            str(out),
+            "--size",
+            "600",
+            "--mode",
+            "fast",
+            "--no-grid",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     assert f"wrote {out}: ping " in r.stdout
     img = cv2.imread(str(out))

@@ -5,9 +5,7 @@ The seabed is the plane z = 0; the transducer is DEPTH above it, pitched 90° do
 beam is the Ping's (sonar::echoSounderBeam): 200 bins over 0-30 m, so a bin is 0.15 m.
 """
 
-import os
 import re
-import select
 import socket
 import time
 
@@ -18,9 +16,11 @@ DEPTH = 2.87  # m below the transducer; off the bin edges
 BIN = 30.0 / 200  # m
 OFFSET = 0.5  # m, transducer to waterline
 RATE = 5.0  # Hz
-SEABED = ('<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
-          '<normal>0 0 1</normal><size>200 200</size></plane></geometry>'
-          '<sonarsim:reflectivity>0.3</sonarsim:reflectivity></visual></link></model>')
+SEABED = (
+    '<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
+    "<normal>0 0 1</normal><size>200 200</size></plane></geometry>"
+    "<sonarsim:reflectivity>0.3</sonarsim:reflectivity></visual></link></model>"
+)
 
 
 @pytest.fixture

@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from oculus_wire import BEAMS512, BITS16, GAIN, METRES, SIMPLE, decode, fire
 from sdf_surfaces import model_surfaces, rotation
 
@@ -30,7 +29,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / ".venv" / "oracles" / "oculus"))
 if not hasattr(np, "NAN"):
     np.NAN = np.nan  # bps_oculus 0.0.2a1 still uses the alias numpy 2 removed
-from bps_oculus import core as bps_core, oculus as bps  # noqa: E402
+from bps_oculus import core as bps_core  # noqa: E402
+from bps_oculus import oculus as bps  # noqa: E402
 
 WORLD = ROOT / "scenes" / "demo_fls" / "world.sdf"
 VEHICLE = (0.0, 0.0, 5.0)
@@ -105,6 +105,7 @@ def head(daemon, tmp_path):
 
 # --- Status ----------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("model, part", [("m750d", 1032), ("m1200d", 1042)])
 def test_status_datagrams_announce_the_sonar(daemon, tmp_path, model, part):
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as udp:
@@ -115,7 +116,7 @@ def test_status_datagrams_announce_the_sonar(daemon, tmp_path, model, part):
         second, _ = udp.recvfrom(4096)
     for d in (first, second):
         assert len(d) == 142  # liboculus takes no other size
-        oculus_id, = struct.unpack_from("<H", d, 0)
+        (oculus_id,) = struct.unpack_from("<H", d, 0)
         device_type, part_number, status = struct.unpack_from("<HHI", d, 20)
         assert (oculus_id, device_type, part_number) == (0x4F53, 1, part)
         assert status & 0x07 == 3  # MainRun
@@ -124,6 +125,7 @@ def test_status_datagrams_announce_the_sonar(daemon, tmp_path, model, part):
 
 
 # --- Fires and answers -----------------------------------------------------------------------
+
 
 def check_answer(r, version, mode, flags, rng, beams, ping_id):
     assert r["version"] == (2 if version == 2 else 1)
@@ -143,24 +145,62 @@ def check_answer(r, version, mode, flags, rng, beams, ping_id):
 def cross_check_with_oculus_python(m, r):
     """What bps_oculus reads from the same bytes."""
     if r["version"] == 1:
-        fields = struct.unpack(bps.OculusSimplePingResult.FORMAT, m[:bps.OculusSimplePingResult.size()])
+        fields = struct.unpack(bps.OculusSimplePingResult.FORMAT, m[: bps.OculusSimplePingResult.size()])
         fire_fields = fields[7:16]
-        (ping_id, status, frequency, temperature, pressure, sound_speed, start, data_size, resolution, n_ranges,
-         n_beams, image_offset, image_size, message_size) = fields[16:]
-        assert fire_fields == (r["mode"], r["rate"], r["network_speed"], r["gamma"], r["flags"], r["range"],
-                               r["gain"], r["sound_speed"], r["salinity"])
+        (
+            ping_id,
+            status,
+            frequency,
+            temperature,
+            pressure,
+            sound_speed,
+            start,
+            data_size,
+            resolution,
+            n_ranges,
+            n_beams,
+            image_offset,
+            image_size,
+            message_size,
+        ) = fields[16:]
+        assert fire_fields == (
+            r["mode"],
+            r["rate"],
+            r["network_speed"],
+            r["gamma"],
+            r["flags"],
+            r["range"],
+            r["gain"],
+            r["sound_speed"],
+            r["salinity"],
+        )
         assert (ping_id, frequency, sound_speed, start, data_size, resolution, n_ranges, n_beams) == (
-            r["ping_id"], r["frequency"], r["sound_speed_used"], r["ping_start_time"], r["data_size"],
-            r["range_resolution"], r["n_ranges"], r["n_beams"])
+            r["ping_id"],
+            r["frequency"],
+            r["sound_speed_used"],
+            r["ping_start_time"],
+            r["data_size"],
+            r["range_resolution"],
+            r["n_ranges"],
+            r["n_beams"],
+        )
         assert (image_offset, image_size, message_size) == (r["image_offset"], r["image_size"], len(m))
         return
     result = bps_core.process_raw(m)
     assert isinstance(result, bps.OculusSimplePingResult2)
     assert (result.fireMessage.masterMode, result.fireMessage.flags, result.fireMessage.rangePercent) == (
-        r["mode"], r["flags"], r["range"])
-    assert (result.pingId, result.nRanges, result.nBeams, result.rangeResolution, result.speedOfSoundUsed,
-            result.pingStartTime) == (r["ping_id"], r["n_ranges"], r["n_beams"], r["range_resolution"],
-                                      r["sound_speed_used"], r["ping_start_time"])
+        r["mode"],
+        r["flags"],
+        r["range"],
+    )
+    assert (
+        result.pingId,
+        result.nRanges,
+        result.nBeams,
+        result.rangeResolution,
+        result.speedOfSoundUsed,
+        result.pingStartTime,
+    ) == (r["ping_id"], r["n_ranges"], r["n_beams"], r["range_resolution"], r["sound_speed_used"], r["ping_start_time"])
     assert result.imageOffset + result.imageSize == len(m)
     if r["data_size"] != 0:
         return  # bps_oculus reads every image as 8-bit
@@ -175,13 +215,16 @@ def cross_check_with_oculus_python(m, r):
         assert np.array_equal(polar.gain_table.astype("<u4").view("<f4"), r["gains"])
 
 
-@pytest.mark.parametrize("version, flags, rng", [
-    (1, METRES | SIMPLE, 20.0),                          # v1, 8-bit, 256 beams, no gains
-    (1, METRES | SIMPLE | BITS16 | GAIN | BEAMS512, 30.0),
-    (2, METRES | SIMPLE | GAIN | BEAMS512, 25.0),        # v2, 8-bit: through unpack_data_entry
-    (2, METRES | SIMPLE, 12.0),
-    (2, SIMPLE | BITS16 | BEAMS512, 25.0),               # range 25 % of LF's 120 m
-])
+@pytest.mark.parametrize(
+    "version, flags, rng",
+    [
+        (1, METRES | SIMPLE, 20.0),  # v1, 8-bit, 256 beams, no gains
+        (1, METRES | SIMPLE | BITS16 | GAIN | BEAMS512, 30.0),
+        (2, METRES | SIMPLE | GAIN | BEAMS512, 25.0),  # v2, 8-bit: through unpack_data_entry
+        (2, METRES | SIMPLE, 12.0),
+        (2, SIMPLE | BITS16 | BEAMS512, 25.0),  # range 25 % of LF's 120 m
+    ],
+)
 def test_fires_are_answered_as_asked_and_decode_alike_in_oculus_python(head, version, flags, rng):
     client = OculusClient(head)
     client.send(fire(version, mode=1, rate=2, flags=flags, rng=rng))
@@ -266,6 +309,7 @@ def test_ping_rate_and_start_times_follow_the_fire(head):
 
 # --- The fan shows the scene -----------------------------------------------------------------
 
+
 def sonar_polar(points):
     """(slant range m, azimuth deg + starboard) of world points, seen from the mounted head."""
     position = np.array(VEHICLE) + np.array(MOUNT_XYZ)  # the vehicle is level and faces +x
@@ -304,25 +348,30 @@ def test_the_fan_shows_the_manifold_where_it_is(head):
     # And the manifold stands out of the seabed around it: the strongest echo at its range and
     # bearings is well above the median of the fan there.
     rng, brg = sonar_polar(models["manifold"])
-    inside = (np.abs(np.degrees(polar.bearing_table))[None, :] < 10) & \
-             (np.abs((np.arange(r["n_ranges"])[:, None] + 0.5) * r["range_resolution"] - np.median(rng)) < 3)
+    inside = (np.abs(np.degrees(polar.bearing_table))[None, :] < 10) & (
+        np.abs((np.arange(r["n_ranges"])[:, None] + 0.5) * r["range_resolution"] - np.median(rng)) < 3
+    )
     assert image[inside].max() - np.median(image[inside]) > 40
 
 
 # --- Bad input -------------------------------------------------------------------------------
+
 
 def first_range(client):
     r = decode(client.message())
     return r["n_ranges"] * r["range_resolution"]
 
 
-@pytest.mark.parametrize("junk", [
-    b"\x00\xffgarbage\x53\x00\x4f\x53",                                      # junk and false syncs
-    fire(rng=7.0)[:30],                                                     # a truncated fire
-    struct.pack("<5HIH", 0x4F53, 0, 0, 0x15, 0, 0x7FFFFFF0, 0),             # an oversized payloadSize
-    fire(rng=7.0, msg_id=0x55)[:16] + b"\x00" * 37,                         # a wrong msgId
-    fire(rng=float("nan")),                                                 # an absurd range
-])
+@pytest.mark.parametrize(
+    "junk",
+    [
+        b"\x00\xffgarbage\x53\x00\x4f\x53",  # junk and false syncs
+        fire(rng=7.0)[:30],  # a truncated fire
+        struct.pack("<5HIH", 0x4F53, 0, 0, 0x15, 0, 0x7FFFFFF0, 0),  # an oversized payloadSize
+        fire(rng=7.0, msg_id=0x55)[:16] + b"\x00" * 37,  # a wrong msgId
+        fire(rng=float("nan")),  # an absurd range
+    ],
+)
 def test_bad_input_is_skipped_and_the_head_keeps_serving(head, junk):
     client = OculusClient(head)
     client.send(junk + fire(rng=4.0))

@@ -22,9 +22,11 @@ from brping import Ping1D, definitions
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ORACLE_015 = os.path.join(ROOT, ".venv", "oracles", "brping-0.1.5")
 ALTITUDE = 2.87  # m; off the bin edges of the ranges used below
-SEABED = ('<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
-          '<normal>0 0 1</normal><size>200 200</size></plane></geometry>'
-          '<sonarsim:reflectivity>0.3</sonarsim:reflectivity></visual></link></model>')
+SEABED = (
+    '<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
+    "<normal>0 0 1</normal><size>200 200</size></plane></geometry>"
+    "<sonarsim:reflectivity>0.3</sonarsim:reflectivity></visual></link></model>"
+)
 BOOT_BIN = 5000 / 200  # mm: auto mode's first range, 0-5 m, over a profile's 200 points
 
 
@@ -80,8 +82,10 @@ def assert_profile_shows_the_bottom(profile):
     start, step = profile["scan_start"], profile["scan_length"] / 200
     peak = max(range(200), key=lambda i: data[i])
     near, far = start + peak * step, start + (peak + 1) * step  # mm, the peak bin's edges
-    assert ALTITUDE * 1000 - step <= near and far <= ALTITUDE * 1000 / math.cos(math.radians(15)) + step, \
-        (peak, data[peak - 3:peak + 3])
+    assert ALTITUDE * 1000 - step <= near and far <= ALTITUDE * 1000 / math.cos(math.radians(15)) + step, (
+        peak,
+        data[peak - 3 : peak + 3],
+    )
     assert not any(data[i] for i in range(200) if start + (i + 1) * step < ALTITUDE * 1000)
 
 
@@ -147,8 +151,9 @@ print(json.dumps(out))
 
 def run_brping_015(transport, where):
     env = dict(os.environ, PYTHONPATH=ORACLE_015)
-    proc = subprocess.run([sys.executable, "-c", FULL_API, transport, where], capture_output=True, text=True,
-                          timeout=120, env=env)
+    proc = subprocess.run(
+        [sys.executable, "-c", FULL_API, transport, where], capture_output=True, text=True, timeout=120, env=env
+    )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
@@ -159,8 +164,12 @@ def test_brping_015_drives_the_whole_ping1d_api(altimeter, transport):
     r = run_brping_015(transport, link if transport == "pty" else f"{host}:{port}")
     assert r["brping"].startswith(ORACLE_015)  # the 0.1.5 oracle, not the venv's 0.2.5
     assert r["initialize"]
-    assert r["firmware_version"] == {"device_type": 1, "device_model": 1, "firmware_version_major": 3,
-                                     "firmware_version_minor": 29}
+    assert r["firmware_version"] == {
+        "device_type": 1,
+        "device_model": 1,
+        "firmware_version_major": 3,
+        "firmware_version_minor": 29,
+    }
     assert r["speed_of_sound"] == {"speed_of_sound": 1500000}
     # The first ping, at auto mode's first range (0-5 m): the bottom within a bin, sure of it.
     d = r["distance"]
@@ -171,8 +180,14 @@ def test_brping_015_drives_the_whole_ping1d_api(altimeter, transport):
     assert d["transmit_duration"] == 156
     assert abs(r["distance_simple"]["distance"] - ALTITUDE * 1000) <= BOOT_BIN
     assert r["distance_simple"]["confidence"] >= 90
-    assert r["general_info"] == {"firmware_version_major": 3, "firmware_version_minor": 29, "voltage_5": 5000,
-                                 "ping_interval": 100, "gain_setting": 6, "mode_auto": 1}
+    assert r["general_info"] == {
+        "firmware_version_major": 3,
+        "firmware_version_minor": 29,
+        "voltage_5": 5000,
+        "ping_interval": 100,
+        "gain_setting": 6,
+        "mode_auto": 1,
+    }
     assert r["device_id"] == {"device_id": 1}
     assert r["voltage_5"] == {"voltage_5": 5000}
     assert r["processor_temperature"] == {"processor_temperature": 3400}
@@ -217,8 +232,14 @@ def test_brping_025_measures_with_what_its_collision_leaves(ping1d):
     p = ping1d
     d = p.get_distance()  # 1212: no collision
     assert abs(d["distance"] - ALTITUDE * 1000) <= BOOT_BIN and d["confidence"] >= 90
-    assert p.get_general_info() == {"firmware_version_major": 3, "firmware_version_minor": 29, "voltage_5": 5000,
-                                    "ping_interval": 100, "gain_setting": 6, "mode_auto": 1}
+    assert p.get_general_info() == {
+        "firmware_version_major": 3,
+        "firmware_version_minor": 29,
+        "voltage_5": 5000,
+        "ping_interval": 100,
+        "gain_setting": 6,
+        "mode_auto": 1,
+    }
     assert p.get_device_id() == {"device_id": 1}
     assert p.get_voltage_5() == {"voltage_5": 5000}
     assert p.get_pcb_temperature() == {"pcb_temperature": 3870}
@@ -243,8 +264,15 @@ def test_brping_025_collisions_fail_in_the_client(ping1d):
     Called on a client that has only initialized, so no other message has set Ping1D's names."""
     p = ping1d
     s500 = {i: definitions.payload_dict_all[i]["name"] for i in (1200, 1203, 1204, 1206, 1207, 1211, 1213)}
-    assert s500 == {1200: "fw_version", 1203: "speed_of_sound", 1204: "range", 1206: "ping_rate_msec",
-                    1207: "gain_index", 1211: "altitude", 1213: "processor_degC"}
+    assert s500 == {
+        1200: "fw_version",
+        1203: "speed_of_sound",
+        1204: "range",
+        1206: "ping_rate_msec",
+        1207: "gain_index",
+        1211: "altitude",
+        1213: "processor_degC",
+    }
     with pytest.raises(AttributeError, match="_speed_of_sound"):
         p.get_speed_of_sound()
     assert p._sos_mm_per_sec == 1500000
@@ -271,12 +299,15 @@ def test_brping_025_collisions_fail_in_the_client(ping1d):
     assert (d["scan_start"], d["scan_length"], d["gain_setting"]) == (1000, 4000, 3)
 
 
-@pytest.mark.parametrize("junk", [
-    b"\x00\xff garbage BR\x01",                       # junk, and a false start
-    frame(1210)[:-1] + b"\x00",                       # a wrong checksum
-    frame(1001, (1000).to_bytes(4, "little"))[:9],    # a frame cut short
-    b"BR\xff\xff\xba\x04\x00\x00" + b"\x00" * 32,     # a length past any Ping1D message's
-])
+@pytest.mark.parametrize(
+    "junk",
+    [
+        b"\x00\xff garbage BR\x01",  # junk, and a false start
+        frame(1210)[:-1] + b"\x00",  # a wrong checksum
+        frame(1001, (1000).to_bytes(4, "little"))[:9],  # a frame cut short
+        b"BR\xff\xff\xba\x04\x00\x00" + b"\x00" * 32,  # a length past any Ping1D message's
+    ],
+)
 def test_bad_input_is_skipped_and_the_head_keeps_serving(ping1d, junk):
     ping1d.write(junk)
     assert ping1d.initialize()

@@ -13,13 +13,12 @@ import time
 
 import pytest
 from brping import Ping360, definitions
-
 from post_grid import INNER_RING, POST_RADIUS, bearing, expected_first_return
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 HEAD = (0.5, 1.0)  # m, the head in the world (ENU), level, facing +x
 SAMPLES = 500
-RANGE = 10.0   # m
+RANGE = 10.0  # m
 SOUND_SPEED = 1500.0
 # range = sample_period · 25 ns · samples · c / 2 (docs/device-protocols.md §1.3)
 SAMPLE_PERIOD = round(2 * RANGE / (SAMPLES * SOUND_SPEED * 25e-9))
@@ -162,11 +161,14 @@ def frame(message_id, payload=b""):
     return body + (sum(body) & 0xFFFF).to_bytes(2, "little")
 
 
-@pytest.mark.parametrize("junk", [
-    b"\x00\xff garbage BR\x01",                        # junk, and a false start
-    frame(6, b"\x05\x00")[:-1] + b"\x00",              # a wrong checksum
-    frame(2601, b"\x01\x00")[:7],                      # a truncated frame
-])
+@pytest.mark.parametrize(
+    "junk",
+    [
+        b"\x00\xff garbage BR\x01",  # junk, and a false start
+        frame(6, b"\x05\x00")[:-1] + b"\x00",  # a wrong checksum
+        frame(2601, b"\x01\x00")[:7],  # a truncated frame
+    ],
+)
 def test_junk_is_skipped_and_the_head_keeps_serving(ping360, junk):
     ping360.write(junk)
     assert ping360.initialize()

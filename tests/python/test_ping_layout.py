@@ -19,25 +19,87 @@ from brping import PingMessage, PingParser, definitions
 LAYOUTS = {
     1: ("ack", "H", ["acked_id"]),
     2: ("nack", "H", ["nacked_id", "nack_message"]),
-    4: ("device_information", "BBBBBB",
-        ["device_type", "device_revision", "firmware_version_major", "firmware_version_minor",
-         "firmware_version_patch", "reserved"]),
+    4: (
+        "device_information",
+        "BBBBBB",
+        [
+            "device_type",
+            "device_revision",
+            "firmware_version_major",
+            "firmware_version_minor",
+            "firmware_version_patch",
+            "reserved",
+        ],
+    ),
     5: ("protocol_version", "BBBB", ["version_major", "version_minor", "version_patch", "reserved"]),
     6: ("general_request", "H", ["requested_id"]),
     2000: ("set_device_id", "BB", ["id", "reserved"]),
-    2300: ("device_data", "BBHHHHHH",
-           ["mode", "gain_setting", "angle", "transmit_duration", "sample_period", "transmit_frequency",
-            "number_of_samples", "data_length", "data"]),
-    2301: ("auto_device_data", "BBHHHHHHBBHH",
-           ["mode", "gain_setting", "angle", "transmit_duration", "sample_period", "transmit_frequency",
-            "start_angle", "stop_angle", "num_steps", "delay", "number_of_samples", "data_length", "data"]),
+    2300: (
+        "device_data",
+        "BBHHHHHH",
+        [
+            "mode",
+            "gain_setting",
+            "angle",
+            "transmit_duration",
+            "sample_period",
+            "transmit_frequency",
+            "number_of_samples",
+            "data_length",
+            "data",
+        ],
+    ),
+    2301: (
+        "auto_device_data",
+        "BBHHHHHHBBHH",
+        [
+            "mode",
+            "gain_setting",
+            "angle",
+            "transmit_duration",
+            "sample_period",
+            "transmit_frequency",
+            "start_angle",
+            "stop_angle",
+            "num_steps",
+            "delay",
+            "number_of_samples",
+            "data_length",
+            "data",
+        ],
+    ),
     2600: ("reset", "BB", ["bootloader", "reserved"]),
-    2601: ("transducer", "BBHHHHHBB",
-           ["mode", "gain_setting", "angle", "transmit_duration", "sample_period", "transmit_frequency",
-            "number_of_samples", "transmit", "reserved"]),
-    2602: ("auto_transmit", "BBHHHHHHBB",
-           ["mode", "gain_setting", "transmit_duration", "sample_period", "transmit_frequency",
-            "number_of_samples", "start_angle", "stop_angle", "num_steps", "delay"]),
+    2601: (
+        "transducer",
+        "BBHHHHHBB",
+        [
+            "mode",
+            "gain_setting",
+            "angle",
+            "transmit_duration",
+            "sample_period",
+            "transmit_frequency",
+            "number_of_samples",
+            "transmit",
+            "reserved",
+        ],
+    ),
+    2602: (
+        "auto_transmit",
+        "BBHHHHHHBB",
+        [
+            "mode",
+            "gain_setting",
+            "transmit_duration",
+            "sample_period",
+            "transmit_frequency",
+            "number_of_samples",
+            "start_angle",
+            "stop_angle",
+            "num_steps",
+            "delay",
+        ],
+    ),
     2903: ("motor_off", "", []),
 }
 # Fixed-part sizes as the reference tables give them.
@@ -113,21 +175,45 @@ def test_brping_parses_what_our_layout_gives(msg_id):
 
 def test_brping_reproduces_the_captured_requests():
     """The exact bytes the C++ test decodes are what brping sends."""
+
     def packed(msg_id, **fields):
         m = PingMessage(msg_id)
         for k, v in fields.items():
             setattr(m, k, v)
         return bytes(m.pack_msg_data()).hex(" ")
 
-    transducer = dict(gain_setting=0, transmit_duration=32, sample_period=80, transmit_frequency=740,
-                      number_of_samples=200, reserved=0)
+    transducer = dict(
+        gain_setting=0,
+        transmit_duration=32,
+        sample_period=80,
+        transmit_frequency=740,
+        number_of_samples=200,
+        reserved=0,
+    )
     assert packed(6, requested_id=5) == "42 52 02 00 06 00 00 00 05 00 a1 00"
     assert packed(6, requested_id=2300) == "42 52 02 00 06 00 00 00 fc 08 a0 01"
-    assert packed(2601, mode=1, angle=0, transmit=0, **transducer) == \
-        "42 52 0e 00 29 0a 00 00 01 00 00 00 20 00 50 00 e4 02 c8 00 00 00 f4 02"
-    assert packed(2601, mode=0, angle=360, transmit=1, **transducer) == \
-        "42 52 0e 00 29 0a 00 00 00 00 68 01 20 00 50 00 e4 02 c8 00 01 00 5d 03"
-    assert packed(2602, mode=1, gain_setting=1, transmit_duration=32, sample_period=80, transmit_frequency=740,
-                  number_of_samples=300, start_angle=0, stop_angle=399, num_steps=1, delay=0) == \
-        "42 52 10 00 2a 0a 00 00 01 01 20 00 50 00 e4 02 2c 01 00 00 8f 01 01 00 ee 02"
+    assert (
+        packed(2601, mode=1, angle=0, transmit=0, **transducer)
+        == "42 52 0e 00 29 0a 00 00 01 00 00 00 20 00 50 00 e4 02 c8 00 00 00 f4 02"
+    )
+    assert (
+        packed(2601, mode=0, angle=360, transmit=1, **transducer)
+        == "42 52 0e 00 29 0a 00 00 00 00 68 01 20 00 50 00 e4 02 c8 00 01 00 5d 03"
+    )
+    assert (
+        packed(
+            2602,
+            mode=1,
+            gain_setting=1,
+            transmit_duration=32,
+            sample_period=80,
+            transmit_frequency=740,
+            number_of_samples=300,
+            start_angle=0,
+            stop_angle=399,
+            num_steps=1,
+            delay=0,
+        )
+        == "42 52 10 00 2a 0a 00 00 01 01 20 00 50 00 e4 02 2c 01 00 00 8f 01 01 00 ee 02"
+    )
     assert packed(2903) == "42 52 00 00 57 0b 00 00 f6 00"

@@ -21,18 +21,24 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "reference"))
 from sonar_reference import FrameGeometry, Reference, spread  # noqa: E402
 
 H, MU = 2.0, 0.3
-SEABED = ('<?xml version="1.0"?><sdf version="1.9" xmlns:sonarsim="urn:sonarsim:sdf"><world name="w">'
-          '<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
-          '<normal>0 0 1</normal><size>200 200</size></plane></geometry>'
-          f'<sonarsim:reflectivity>{MU}</sonarsim:reflectivity></visual></link></model></world></sdf>')
+SEABED = (
+    '<?xml version="1.0"?><sdf version="1.9" xmlns:sonarsim="urn:sonarsim:sdf"><world name="w">'
+    '<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
+    "<normal>0 0 1</normal><size>200 200</size></plane></geometry>"
+    f"<sonarsim:reflectivity>{MU}</sonarsim:reflectivity></visual></link></model></world></sdf>"
+)
 
 
 @pytest.fixture
 def seabed(sonarsimd, tmp_path):
     (tmp_path / "world.sdf").write_text(SEABED)
     prefix = tmp_path / "scene"
-    r = subprocess.run([str(sonarsimd), "--scene", tmp_path / "world.sdf", "--export-scene", prefix],
-                       capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [str(sonarsimd), "--scene", tmp_path / "world.sdf", "--export-scene", prefix],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     return prefix
 
@@ -52,16 +58,22 @@ def test_the_export_holds_the_scenes_triangles_and_surfaces(seabed):
 
 
 def geometry(beams=16, fov=math.radians(40), aperture=math.radians(20), bins=120, min_range=0.5, max_range=30.0):
-    return FrameGeometry(position=(0.0, 0.0, H), orientation_wxyz=(1.0, 0.0, 0.0, 0.0),
-                         azimuth_edges=np.linspace(-fov / 2, fov / 2, beams + 1), aperture=aperture,
-                         min_range=min_range, bin_length=(max_range - min_range) / bins, bins=bins)
+    return FrameGeometry(
+        position=(0.0, 0.0, H),
+        orientation_wxyz=(1.0, 0.0, 0.0, 0.0),
+        azimuth_edges=np.linspace(-fov / 2, fov / 2, beams + 1),
+        aperture=aperture,
+        min_range=min_range,
+        bin_length=(max_range - min_range) / bins,
+        bins=bins,
+    )
 
 
 def closed_form(g: FrameGeometry) -> np.ndarray:
     edges = g.min_range + g.bin_length * np.arange(g.bins + 1)
     nearest = H / math.sin(g.aperture / 2)
     r0, r1 = np.maximum(edges[:-1], nearest), np.maximum(edges[1:], nearest)
-    return np.outer(np.diff(g.azimuth_edges), MU * H * H * (1 / r0 ** 2 - 1 / r1 ** 2) / 2)
+    return np.outer(np.diff(g.azimuth_edges), MU * H * H * (1 / r0**2 - 1 / r1**2) / 2)
 
 
 def test_the_reference_converges_to_the_closed_form_on_a_flat_seabed(seabed):

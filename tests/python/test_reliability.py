@@ -1,5 +1,6 @@
-"""Shutdown (of clients and device heads), churn, many subscribers, a pose flood, line noise and interrupted recordings, against the
-real daemon: small runs of tests/reliability/scenarios.py (make reliability runs them full size).
+"""Shutdown (of clients and device heads), churn, many subscribers, a pose flood, line noise and
+interrupted recordings, against the real daemon: small runs of tests/reliability/scenarios.py
+(make reliability runs them full size).
 
 Bounds are behavioural and generous, for a loaded 2-core machine: counters match exactly, the fd
 count comes back to within FD_SLACK of where it was, RSS grows by less than the stated MiB."""

@@ -10,7 +10,6 @@ from pathlib import Path
 
 import cobs.cobs
 import pytest
-
 import sonarsim
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim.client import ServerError
@@ -101,8 +100,10 @@ def test_without_a_token_every_client_controls_as_before(daemon):
 
 def test_remote_listening_without_a_token_is_warned_about(daemon):
     daemon("--listen", "tcp://0.0.0.0:0", "--allow-remote")
-    assert ("sonarsimd: warning: remote listening allowed without a token: anyone who reaches it may configure "
-            "the sonars and set the pose (see --token-file)") in daemon.output()
+    assert (
+        "sonarsimd: warning: remote listening allowed without a token: anyone who reaches it may configure "
+        "the sonars and set the pose (see --token-file)"
+    ) in daemon.output()
 
 
 def test_bad_token_files_are_named(sonarsimd, run, tmp_path):
@@ -121,8 +122,13 @@ def test_the_cli_sends_the_token_from_its_file_or_the_environment(daemon, token_
 
     def view(*options, token=None):
         run_env = env if token is None else {**env, "SONARSIM_TOKEN": token}
-        return subprocess.run([str(CLI), *options, "view", url, "--drive", "1", "--frames", "1", "--out", str(png)],
-                              capture_output=True, text=True, timeout=120, env=run_env)
+        return subprocess.run(
+            [str(CLI), *options, "view", url, "--drive", "1", "--frames", "1", "--out", str(png)],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env=run_env,
+        )
 
     # view --drive sets poses and pings in lockstep: control.
     p = view("--token-file", token_file)
@@ -135,21 +141,28 @@ def test_the_cli_sends_the_token_from_its_file_or_the_environment(daemon, token_
     assert "the server refused: ERROR_CODE_UNAUTHORIZED: " in p.stderr and REFUSED in p.stderr
 
 
-@pytest.mark.parametrize("uri, names", [
-    ("../../../../../../../../../../etc/passwd", "/etc/passwd"),
-    ("/etc/passwd", "/etc/passwd"),
-    ("file:///etc/passwd", "/etc/passwd"),
-    ("model://../../../../../../../../../../etc/passwd", "/etc/passwd"),
-    ("link.dae", "/etc/passwd"),  # a symlink in the scene's folder
-])
+@pytest.mark.parametrize(
+    "uri, names",
+    [
+        ("../../../../../../../../../../etc/passwd", "/etc/passwd"),
+        ("/etc/passwd", "/etc/passwd"),
+        ("file:///etc/passwd", "/etc/passwd"),
+        ("model://../../../../../../../../../../etc/passwd", "/etc/passwd"),
+        ("link.dae", "/etc/passwd"),  # a symlink in the scene's folder
+    ],
+)
 def test_a_mesh_outside_the_scene_and_resource_folders_is_refused(sonarsimd, run, world, tmp_path, uri, names):
     (tmp_path / "link.dae").symlink_to("/etc/passwd")
-    scene = world('<model name="m"><static>true</static><link name="l"><visual name="v"><geometry><mesh>'
-                  f'<uri>{uri}</uri></mesh></geometry></visual></link></model>')
+    scene = world(
+        '<model name="m"><static>true</static><link name="l"><visual name="v"><geometry><mesh>'
+        f"<uri>{uri}</uri></mesh></geometry></visual></link></model>"
+    )
     p = run(sonarsimd, "--scene", scene, "--once", "--out", tmp_path / "x.npy")
     assert p.returncode == 3, p.stderr
-    assert (f"m::l::v: mesh URI '{uri}' names {names}, outside the folders a scene may read from: {tmp_path} "
-            "(the SDF file's); add its folder to resource_path to allow it") in p.stderr
+    assert (
+        f"m::l::v: mesh URI '{uri}' names {names}, outside the folders a scene may read from: {tmp_path} "
+        "(the SDF file's); add its folder to resource_path to allow it"
+    ) in p.stderr
 
 
 def _open_pty(daemon, tmp_path, *options):
@@ -186,13 +199,15 @@ def test_wrong_tokens_on_a_line_make_it_wait_doubling_and_a_hello_starts_afresh(
 
     set_beams = envelope(90, set_config=pb.SetConfig(config=pb.SonarConfig(beams=16)))
     with _open_pty(daemon, tmp_path, "--token-file", token_file) as c:
-        assert_unauthorized(reply_to(c, hello(1, "guess")),
-                            "Hello.token does not match this server's token; this line takes the next in 1000 ms")
+        assert_unauthorized(
+            reply_to(c, hello(1, "guess")),
+            "Hello.token does not match this server's token; this line takes the next in 1000 ms",
+        )
         early = reply_to(c, hello(2, TOKEN))  # the right one, too soon: refused unseen
         assert early.error.code == pb.ERROR_CODE_UNAUTHORIZED
         prefix = "a wrong token came on this line: it takes the next in "
         assert early.error.text.startswith(prefix) and early.error.text.endswith(" ms")
-        wait_ms = int(early.error.text[len(prefix):-3])
+        wait_ms = int(early.error.text[len(prefix) : -3])
         assert 0 < wait_ms <= 1000
         assert_unauthorized(reply_to(c, set_beams), f"SetConfig {REFUSED}")
         time.sleep(wait_ms / 1000 + 0.1)
@@ -202,8 +217,12 @@ def test_wrong_tokens_on_a_line_make_it_wait_doubling_and_a_hello_starts_afresh(
         assert reply_to(c, hello(4, "")).WhichOneof("body") == "server_info"
         assert_unauthorized(reply_to(c, set_beams), f"SetConfig {REFUSED}")
         # After a right token the count starts again; in a row, the wait doubles.
-        assert_unauthorized(reply_to(c, hello(5, "guess")),
-                            "Hello.token does not match this server's token; this line takes the next in 1000 ms")
+        assert_unauthorized(
+            reply_to(c, hello(5, "guess")),
+            "Hello.token does not match this server's token; this line takes the next in 1000 ms",
+        )
         time.sleep(1.05)
-        assert_unauthorized(reply_to(c, hello(6, "guess")),
-                            "Hello.token does not match this server's token; this line takes the next in 2000 ms")
+        assert_unauthorized(
+            reply_to(c, hello(6, "guess")),
+            "Hello.token does not match this server's token; this line takes the next in 2000 ms",
+        )

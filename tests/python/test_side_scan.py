@@ -13,7 +13,6 @@ import sys
 import cv2
 import numpy as np
 import pytest
-
 import sonarsim
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim.client import ping_rate
@@ -23,21 +22,27 @@ from sonarsim.waterfall import Waterfall, waterfall_image
 MU = 0.3  # the seabed's Lambert μ
 BINS, MAX_RANGE = 800, 40.0
 BIN = MAX_RANGE / BINS  # 5 cm, from 0 m
-SEABED = ('<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
-          '<normal>0 0 1</normal><size>400 400</size></plane></geometry>'
-          '<sonarsim:reflectivity>{mu}</sonarsim:reflectivity></visual></link></model>')
-BOX = ('<model name="{name}"><static>true</static><pose>{x} {y} 0.5 0 0 0</pose><link name="l"><visual name="v">'
-       '<geometry><box><size>1 1 1</size></box></geometry>'
-       '<sonarsim:reflectivity>1</sonarsim:reflectivity></visual></link></model>')
+SEABED = (
+    '<model name="seabed"><static>true</static><link name="l"><visual name="v"><geometry><plane>'
+    "<normal>0 0 1</normal><size>400 400</size></plane></geometry>"
+    "<sonarsim:reflectivity>{mu}</sonarsim:reflectivity></visual></link></model>"
+)
+BOX = (
+    '<model name="{name}"><static>true</static><pose>{x} {y} 0.5 0 0 0</pose><link name="l"><visual name="v">'
+    "<geometry><box><size>1 1 1</size></box></geometry>"
+    "<sonarsim:reflectivity>1</sonarsim:reflectivity></visual></link></model>"
+)
 
 
 def serve(daemon, tmp_path, scene, sonar="", altitude=5.0):
     """A daemon on `scene` with one SSS named sss (YAML flow-map keys `sonar` added), the vehicle
     `altitude` above the origin facing east: port is north (+y), starboard south."""
     cfg = tmp_path / "sss.yaml"
-    cfg.write_text(f"scene: {scene}\nvehicle_pose: {{xyz: [0, 0, {altitude}]}}\nsonars:\n"
-                   f"  - {{name: sss, type: sss, bins: {BINS}, min_range: 0, max_range: {MAX_RANGE}, "
-                   f"sound_speed: 1500, horizontal_beamwidth_deg: 1, dtype: f32{', ' + sonar if sonar else ''}}}\n")
+    cfg.write_text(
+        f"scene: {scene}\nvehicle_pose: {{xyz: [0, 0, {altitude}]}}\nsonars:\n"
+        f"  - {{name: sss, type: sss, bins: {BINS}, min_range: 0, max_range: {MAX_RANGE}, "
+        f"sound_speed: 1500, horizontal_beamwidth_deg: 1, dtype: f32{', ' + sonar if sonar else ''}}}\n"
+    )
     return sonarsim.Client(daemon("--config", cfg))
 
 
@@ -61,10 +66,11 @@ def seabed_echo(h, tilt, r0, r1, beam_width=math.radians(1)):
 
 
 def window(line, r0, r1):
-    return float(line[bin_of(r0):bin_of(r1)].sum(dtype=np.float64))
+    return float(line[bin_of(r0) : bin_of(r1)].sum(dtype=np.float64))
 
 
 # --- the config --------------------------------------------------------------------------------
+
 
 def test_the_config_is_a_side_scan_of_two_beams_with_its_tilt(daemon, world, tmp_path):
     with serve(daemon, tmp_path, world(SEABED.format(mu=MU)), "tilt_deg: 25, vertical_beamwidth_deg: 40") as c:
@@ -110,6 +116,7 @@ def test_a_frame_is_port_then_starboard_abeam_and_tilted(daemon, world, tmp_path
 
 # --- a flat seabed -------------------------------------------------------------------------------
 
+
 def test_a_hard_cut_beam_meets_the_seabed_between_its_edges_with_the_grazing_law(daemon, world, tmp_path):
     """30° down, 40° wide: depressions 10° to 50°. From h = 5 m the near edge meets the seabed at
     5 / sin 50° = 6.53 m and the far edge at 5 / sin 10° = 28.79 m; nothing comes back before
@@ -133,14 +140,19 @@ def test_with_the_beam_pattern_the_nadir_gap_is_the_altitude(daemon, world, tmp_
     """A 50° beam's pattern is rendered out to its first nulls, k sin θ = π with
     k = 1.39156 / sin 25°: θ = ±72.57° about the axis, which tilted 20° down reaches 92.57° of
     depression, past nadir. The first echo on each side is the seabed straight below."""
-    with serve(daemon, tmp_path, world(SEABED.format(mu=MU)), "tilt_deg: 20, vertical_beamwidth_deg: 50, "
-               "acoustics: {beam_pattern: true}", altitude=altitude) as c:
+    with serve(
+        daemon,
+        tmp_path,
+        world(SEABED.format(mu=MU)),
+        "tilt_deg: 20, vertical_beamwidth_deg: 50, " "acoustics: {beam_pattern: true}",
+        altitude=altitude,
+    ) as c:
         f = c.ping("sss")
     for beam in (0, 1):
         first, last = lit(f.data[beam])
         assert first == pytest.approx(bin_of(altitude), abs=1), (beam, altitude)
         assert last == BINS - 1  # the pattern's far side stays on the seabed (20° − 72.57° < 0)
-        assert f.data[beam][:bin_of(altitude) - 1].sum() == 0  # the water column
+        assert f.data[beam][: bin_of(altitude) - 1].sum() == 0  # the water column
 
 
 def test_port_and_starboard_are_mirror_images_over_a_symmetric_seabed(daemon, world, tmp_path):
@@ -148,19 +160,24 @@ def test_port_and_starboard_are_mirror_images_over_a_symmetric_seabed(daemon, wo
     with serve(daemon, tmp_path, scene, "tilt_deg: 20") as c:
         f = c.ping("sss")
     # The boxes' near top edges 9.5 m across and 4 m below: √(9.5² + 4²) = 10.31 m.
-    assert f.data[0][bin_of(10.2):bin_of(10.6)].max() > 10 * f.data[0][bin_of(9.6):bin_of(10.0)].max()
+    assert f.data[0][bin_of(10.2) : bin_of(10.6)].max() > 10 * f.data[0][bin_of(9.6) : bin_of(10.0)].max()
     # A cube's faces are split into triangles along diagonals that the mirror flips, so the pixels
     # on its edges are rasterised differently on each side: bins there agree to 1e-4, the rest exactly.
     np.testing.assert_allclose(f.data[0], f.data[1], rtol=1e-3, atol=0)
     assert (f.data[0] == f.data[1]).mean() > 0.95
     # Off the symmetry the lines differ: a box to starboard only.
-    with serve(daemon, tmp_path, world(SEABED.format(mu=MU) + BOX.format(name="south", x=0, y=-10), name="s.sdf"),
-               "tilt_deg: 20") as c:
+    with serve(
+        daemon,
+        tmp_path,
+        world(SEABED.format(mu=MU) + BOX.format(name="south", x=0, y=-10), name="s.sdf"),
+        "tilt_deg: 20",
+    ) as c:
         g = c.ping("sss")
     assert window(g.data[1], 10.2, 11.3) > 10 * window(g.data[0], 10.2, 11.3)
 
 
 # --- the waterfall -------------------------------------------------------------------------------
+
 
 def sss_config(max_range=40.0, bins=800):
     return pb.SonarConfig(name="sss", type=pb.SONAR_TYPE_SSS, beams=2, bins=bins, min_range=0, max_range=max_range)
@@ -172,9 +189,19 @@ def ping(x, port=(), starboard=(), y=0.0, z=5.0, number=0):
     for beam, ranges in ((0, port), (1, starboard)):
         for r in ranges:
             data[beam, bin_of(r)] = 1.0
-    return Frame(data=data, azimuths=np.array([-math.pi / 2, math.pi / 2]), ranges=(np.arange(BINS) + 0.5) * BIN,
-                 ping_number=number, stamp=0.0, sound_speed=1500.0, beam_width=math.radians(1),
-                 aperture=math.radians(50), bin_length=BIN, position=(x, y, z), orientation_wxyz=(1, 0, 0, 0))
+    return Frame(
+        data=data,
+        azimuths=np.array([-math.pi / 2, math.pi / 2]),
+        ranges=(np.arange(BINS) + 0.5) * BIN,
+        ping_number=number,
+        stamp=0.0,
+        sound_speed=1500.0,
+        beam_width=math.radians(1),
+        aperture=math.radians(50),
+        bin_length=BIN,
+        position=(x, y, z),
+        orientation_wxyz=(1, 0, 0, 0),
+    )
 
 
 def test_a_waterfall_places_each_line_by_the_distance_moved():
@@ -213,15 +240,15 @@ def test_slant_range_keeps_the_water_column_and_ground_range_corrects_for_the_al
     lit_columns = np.flatnonzero(line > 1e-6)
     assert lit_columns.size and (ground.across[lit_columns] > 0).all()
     centre = (ground.across[lit_columns] * line[lit_columns]).sum() / line[lit_columns].sum()
-    assert centre == pytest.approx(math.sqrt(13.025 ** 2 - 25), abs=BIN / 2)
+    assert centre == pytest.approx(math.sqrt(13.025**2 - 25), abs=BIN / 2)
     # The bin's energy is spread over the columns it covers (dx = r dr / x: 1.08 columns), not lost.
-    assert line[lit_columns].sum() == pytest.approx(13.025 / math.sqrt(13.025 ** 2 - 25), rel=0.01)
+    assert line[lit_columns].sum() == pytest.approx(13.025 / math.sqrt(13.025**2 - 25), rel=0.01)
     # The seabed 1 m below the world's z = 0: the sonar is 6 m up.
     deeper = Waterfall(sss_config(), resolution=BIN, seabed_z=-1.0)
     line = deeper.line(f)
     lit_columns = np.flatnonzero(line > 1e-6)
     centre = (deeper.across[lit_columns] * line[lit_columns]).sum() / line[lit_columns].sum()
-    assert centre == pytest.approx(math.sqrt(13.025 ** 2 - 36), abs=BIN / 2)
+    assert centre == pytest.approx(math.sqrt(13.025**2 - 36), abs=BIN / 2)
     with pytest.raises(ValueError, match="is not an SSS"):
         Waterfall(pb.SonarConfig(name="f", type=pb.SONAR_TYPE_FLS))
 
@@ -248,8 +275,12 @@ def test_a_waterfall_puts_targets_where_they_are_in_metres_though_the_vehicle_sp
     (layover: it stands 1 m above the seabed); its near foot at 11.5 m, its far top edge at
     √(12.5² + 4² − 5²) = 12.14 m; behind it the ray over that edge meets the seabed at
     12.5 · 5 / 4 = 15.63 m, and the seabed between is in its shadow."""
-    scene = world(SEABED.format(mu=0.01) + BOX.format(name="a", x=6, y=-12) + BOX.format(name="b", x=14, y=-12)
-                  + BOX.format(name="c", x=10, y=8))
+    scene = world(
+        SEABED.format(mu=0.01)
+        + BOX.format(name="a", x=6, y=-12)
+        + BOX.format(name="b", x=14, y=-12)
+        + BOX.format(name="c", x=10, y=8)
+    )
     with serve(daemon, tmp_path, scene, "tilt_deg: 20, vertical_beamwidth_deg: 50") as c:
         fall = Waterfall(c.config("sss"), seabed_z=0.0)
         k, x = 0, 2.0
@@ -294,14 +325,35 @@ def test_a_waterfall_puts_targets_where_they_are_in_metres_though_the_vehicle_sp
 def test_view_writes_the_waterfall_of_a_driven_vehicle(daemon, world, tmp_path):
     scene = world(SEABED.format(mu=0.01) + BOX.format(name="b", x=10, y=-8))
     cfg = tmp_path / "view.yaml"
-    cfg.write_text(f"scene: {scene}\nvehicle_pose: {{xyz: [0, 0, 5]}}\nsonars:\n"
-                   "  - {name: sss, type: sss, bins: 400, min_range: 0, max_range: 10, tilt_deg: 20}\n")
+    cfg.write_text(
+        f"scene: {scene}\nvehicle_pose: {{xyz: [0, 0, 5]}}\nsonars:\n"
+        "  - {name: sss, type: sss, bins: 400, min_range: 0, max_range: 10, tilt_deg: 20}\n"
+    )
     url = daemon("--config", cfg)
     out = tmp_path / "fall.png"
     # 1500 / 20 = 75 Hz is capped at 15: 2 m/s is 2/15 m a ping; 20 m of waterfall (as long as it is
     # wide) is 150 steps, 151 pings.
-    r = subprocess.run([sys.executable, "-m", "sonarsim", "view", url, "--out", str(out), "--size", "400",
-                        "--drive", "2", "--seabed-z", "0", "--no-grid"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sonarsim",
+            "view",
+            url,
+            "--out",
+            str(out),
+            "--size",
+            "400",
+            "--drive",
+            "2",
+            "--seabed-z",
+            "0",
+            "--no-grid",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert f"wrote {out}: ping 150, 400x400" in r.stdout
     img = cv2.imread(str(out)).astype(int)

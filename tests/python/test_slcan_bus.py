@@ -13,15 +13,17 @@ import time
 import can
 import pytest
 import serial
-
 from stdout_lines import wait_for_line
 
 
 @pytest.fixture
 def ports(tmp_path):
     links = [tmp_path / f"can{i}" for i in range(3)]
-    proc = subprocess.Popen([sys.executable, "-m", "sonarsim_can.slcan_bus",
-                             *(a for link in links for a in ("--link", link))], stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sonarsim_can.slcan_bus", *(a for link in links for a in ("--link", link))],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         log = tmp_path / "bus.log"
         wait_for_line(proc, "slcan bus ready", 10, copy_to=log)
@@ -77,16 +79,19 @@ def test_every_frame_reaches_every_other_host_and_not_its_sender(ports):
     a, b, c = (host(link) for link in ports)
     try:
         time.sleep(0.1)
-        sent = [can.Message(arbitration_id=0x0DF50B23, data=bytes.fromhex("0077010000F4010A")),
-                can.Message(arbitration_id=0x123, is_extended_id=False, data=b"\x01\x02"),
-                can.Message(arbitration_id=0x1FFFFFFF, data=b""),
-                can.Message(arbitration_id=0x18EEFF23, is_remote_frame=True, dlc=8)]
+        sent = [
+            can.Message(arbitration_id=0x0DF50B23, data=bytes.fromhex("0077010000F4010A")),
+            can.Message(arbitration_id=0x123, is_extended_id=False, data=b"\x01\x02"),
+            can.Message(arbitration_id=0x1FFFFFFF, data=b""),
+            can.Message(arbitration_id=0x18EEFF23, is_remote_frame=True, dlc=8),
+        ]
         for m in sent:
             a.send(m)
         for receiver in (b, c):
             got = receive_all(receiver, len(sent))
             assert [(m.arbitration_id, m.is_extended_id, m.is_remote_frame, m.dlc, bytes(m.data)) for m in got] == [
-                (m.arbitration_id, m.is_extended_id, m.is_remote_frame, m.dlc, bytes(m.data)) for m in sent]
+                (m.arbitration_id, m.is_extended_id, m.is_remote_frame, m.dlc, bytes(m.data)) for m in sent
+            ]
         assert receive_all(a, 0) == []
     finally:
         for bus in (a, b, c):
@@ -115,17 +120,20 @@ def test_the_adapter_answers_as_a_lawicel_one(ports):
     p.close()
 
 
-@pytest.mark.parametrize("line", [
-    b"T0DF50B2380077010000F401\r",  # DLC 8, 7 bytes
-    b"T0DF50B2380077010000F4010A00\r",  # DLC 8, 9 bytes
-    b"T2DF50B2380077010000F4010A\r",  # id over 29 bits
-    b"t8001\r",  # id over 11 bits
-    b"T0DF50B2390077010000F4010A\r",  # DLC 9
-    b"T0DF50B2G80077010000F4010A\r",  # not hex
-    b"r1230AA\r",  # a remote frame with data
-    b"\xff\xfe\r",
-    b"T" + b"0" * 100 + b"\r",  # over any frame's length
-])
+@pytest.mark.parametrize(
+    "line",
+    [
+        b"T0DF50B2380077010000F401\r",  # DLC 8, 7 bytes
+        b"T0DF50B2380077010000F4010A00\r",  # DLC 8, 9 bytes
+        b"T2DF50B2380077010000F4010A\r",  # id over 29 bits
+        b"t8001\r",  # id over 11 bits
+        b"T0DF50B2390077010000F4010A\r",  # DLC 9
+        b"T0DF50B2G80077010000F4010A\r",  # not hex
+        b"r1230AA\r",  # a remote frame with data
+        b"\xff\xfe\r",
+        b"T" + b"0" * 100 + b"\r",  # over any frame's length
+    ],
+)
 def test_a_malformed_line_gets_bell_and_goes_nowhere(ports, line):
     sender, receiver = raw(ports[0]), host(ports[1])
     try:

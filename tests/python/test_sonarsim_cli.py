@@ -14,7 +14,6 @@ import crc32c
 import cv2
 import numpy as np
 import pytest
-
 import sonarsim
 import stdout_lines
 from sonarsim import sonarsim_pb2 as pb
@@ -41,14 +40,15 @@ def split_frames(data: bytes):
         end = offset + 8 + length
         (crc,) = struct.unpack_from("<I", data, end)
         assert crc == crc32c.crc32c(data[offset:end])
-        out.append((offset, data[offset + 8:end]))
+        out.append((offset, data[offset + 8 : end]))
         offset = end + 4
     assert offset == len(data)
     return out
 
 
 def fan_geometry(fov, size=SIZE, labels=True):
-    """The documented layout of a fan centred on forward (fov <= 180°): (width, height, apex x, apex y, px per r_max)."""
+    """The documented layout of a fan centred on forward (fov <= 180°):
+    (width, height, apex x, apex y, px per r_max)."""
     margin = max(30, size // 12) if labels else 0
     half = fov / 2
     xspan, yspan = 2 * math.sin(min(half, math.pi / 2)), 1 - min(0.0, math.cos(half))
@@ -95,9 +95,19 @@ def record_demo(daemon, tmp_path, frames=5, name="run.ssrec"):
 def synthetic(fov, beams=64, bins=100, r0=1.0, r1=40.0):
     bw = fov / beams
     bl = (r1 - r0) / bins
-    return Frame(data=np.zeros((beams, bins), np.float32), azimuths=-fov / 2 + bw / 2 + np.arange(beams) * bw,
-                 ranges=r0 + bl / 2 + np.arange(bins) * bl, ping_number=7, stamp=2.5, sound_speed=1500.0,
-                 beam_width=bw, aperture=0.3, bin_length=bl, position=(0, 0, 0), orientation_wxyz=(1, 0, 0, 0))
+    return Frame(
+        data=np.zeros((beams, bins), np.float32),
+        azimuths=-fov / 2 + bw / 2 + np.arange(beams) * bw,
+        ranges=r0 + bl / 2 + np.arange(bins) * bl,
+        ping_number=7,
+        stamp=2.5,
+        sound_speed=1500.0,
+        beam_width=bw,
+        aperture=0.3,
+        bin_length=bl,
+        position=(0, 0, 0),
+        orientation_wxyz=(1, 0, 0, 0),
+    )
 
 
 def test_view_writes_png_of_the_live_fan(daemon, tmp_path):
@@ -133,8 +143,8 @@ def test_view_writes_png_of_the_live_fan(daemon, tmp_path):
 def test_fan_image_orientation_and_geometry():
     fov = math.radians(120)
     f = synthetic(fov)
-    f.data[0, :] = 1.0       # the port-most beam
-    f.data[:, -1] = 1.0      # the farthest bin
+    f.data[0, :] = 1.0  # the port-most beam
+    f.data[:, -1] = 1.0  # the farthest bin
     img = fan_image(f, size=SIZE, rings=False, labels=False)
     w, h, ax, ay, s = fan_geometry(fov, labels=False)
     assert img.shape == (h, w, 3)
@@ -204,7 +214,7 @@ def test_fan_image_360_puts_the_apex_at_the_centre():
     img = fan_image(f, size=400, rings=False, labels=False)
     assert img.shape == (400, 400, 3)
     c = 200
-    assert not img[c - 2:c + 2, c - 2:c + 2].any()  # within min range: background
+    assert not img[c - 2 : c + 2, c - 2 : c + 2].any()  # within min range: background
     s = 200
     for bearing in range(-180, 180, 15):  # inside all the way round
         assert at(img, c, c, s, 0.5, bearing + 3).any(), bearing
@@ -295,7 +305,7 @@ def test_record_then_read_and_view_the_recording(daemon, tmp_path):
 
 def test_recorder_writes_the_bytes_as_received(daemon, tmp_path):
     url = daemon()
-    host, port = url[len("tcp://"):].rsplit(":", 1)
+    host, port = url[len("tcp://") :].rsplit(":", 1)
     sock = socket.create_connection((host, int(port)), timeout=30)
     hello = pb.Envelope(request_id=1, hello=pb.Hello(protocol_major=1, client_name="test"))
     sub = pb.Envelope(subscribe=pb.Subscribe(mode=pb.STREAM_MODE_FAST))
@@ -310,9 +320,9 @@ def test_recorder_writes_the_bytes_as_received(daemon, tmp_path):
     path = tmp_path / "raw.ssrec"
     with Recorder(path, pb.Envelope.FromString(frames[0][1][8:-4])) as rec:
         for _, raw_frame in frames[1:3]:
-            rec.write(pb.Envelope.FromString(raw_frame[8:-4]))              # an Envelope
+            rec.write(pb.Envelope.FromString(raw_frame[8:-4]))  # an Envelope
         rec.write(pb.Envelope.FromString(frames[3][1][8:-4]).sonar_frame)  # a bare SonarFrame
-        rec.write(frames[4][1])                                             # the frame's bytes
+        rec.write(frames[4][1])  # the frame's bytes
     assert path.read_bytes() == b"".join(f for _, f in frames)
 
 
@@ -323,7 +333,7 @@ def split_frames_prefix(data: bytes):
         (length,) = struct.unpack_from("<I", data, offset + 4)
         if len(data) - offset < 12 + length:
             break
-        out.append((offset, data[offset:offset + 12 + length]))
+        out.append((offset, data[offset : offset + 12 + length]))
         offset += 12 + length
     return out
 
@@ -335,8 +345,12 @@ def test_replay_serves_the_recording(daemon, tmp_path):
     info, frames = read_recording(path)
     frames = list(frames)
 
-    proc = subprocess.Popen([str(CLI), "replay", path, "--listen", "tcp://127.0.0.1:0"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [str(CLI), "replay", path, "--listen", "tcp://127.0.0.1:0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         line = wait_for_line(proc, "listening on")
         replay_url = line.split("listening on", 1)[1].strip()
@@ -370,7 +384,7 @@ def test_replay_serves_the_recording(daemon, tmp_path):
             assert got == expected + expected[:2]
 
         # Garbage: an Error, then the connection is closed; the server serves others on.
-        host, port = replay_url[len("tcp://"):].rsplit(":", 1)
+        host, port = replay_url[len("tcp://") :].rsplit(":", 1)
         with socket.create_connection((host, int(port)), timeout=10) as s:
             s.sendall(b"GARBAGE! not a frame at all")
             data = b""
@@ -379,7 +393,7 @@ def test_replay_serves_the_recording(daemon, tmp_path):
                 if not chunk:
                     break
                 data += chunk
-        (_, payload), = split_frames(data)
+        ((_, payload),) = split_frames(data)
         e = pb.Envelope.FromString(payload)
         assert e.error.code == pb.ERROR_CODE_BAD_MAGIC
 
@@ -437,14 +451,17 @@ def test_info_prints_the_server(daemon):
 def test_errors_are_one_line_and_exit_1(tmp_path):
     with refused_port() as s:  # bound, never listening: connections to it are refused while it stays open
         port = s.getsockname()[1]
-        for args in (("info", f"tcp://127.0.0.1:{port}"),
-                     ("view", f"tcp://127.0.0.1:{port}", "--out", tmp_path / "x.png"),
-                     ("record", f"tcp://127.0.0.1:{port}", tmp_path / "x.ssrec")):
+        for args in (
+            ("info", f"tcp://127.0.0.1:{port}"),
+            ("view", f"tcp://127.0.0.1:{port}", "--out", tmp_path / "x.png"),
+            ("record", f"tcp://127.0.0.1:{port}", tmp_path / "x.ssrec"),
+        ):
             r = cli(*args)
             assert r.returncode == 1, (args, r.stderr)
             assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
-            assert r.stderr.startswith(f"sonarsim {args[0]}: cannot connect to tcp://127.0.0.1:{port}: "
-                                       "Connection refused"), r.stderr
+            assert r.stderr.startswith(
+                f"sonarsim {args[0]}: cannot connect to tcp://127.0.0.1:{port}: " "Connection refused"
+            ), r.stderr
     assert not (tmp_path / "x.png").exists()
     r = cli("replay", tmp_path / "missing.ssrec", "--listen", "tcp://127.0.0.1:0")
     assert r.returncode == 1 and "missing.ssrec" in r.stderr and r.stderr.count("\n") == 1
@@ -480,8 +497,10 @@ def test_replay_refuses_frames_of_a_sonar_its_server_info_does_not_list(daemon, 
         rec.write(frames[0])
         frames[1].sonar = "ghost"
         rec.write(frames[1])
-    with pytest.raises(ValueError, match=r"ghost\.ssrec: frames of sonar 'ghost', which the recorded ServerInfo "
-                                         r"does not list \(it has: fls\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"ghost\.ssrec: frames of sonar 'ghost', which the recorded ServerInfo " r"does not list \(it has: fls\)",
+    ):
         ReplayServer(ghost)
     r = cli("replay", ghost, "--listen", "tcp://127.0.0.1:0")
     assert r.returncode == 1 and r.stderr.count("\n") == 1 and "'ghost'" in r.stderr, r.stderr
@@ -493,7 +512,7 @@ def test_replay_close_ends_its_threads_before_the_file(daemon, tmp_path):
     path = record_demo(daemon, tmp_path, frames=3)
     server = ReplayServer(path, pace="fast")
     server.start()
-    host, port = server.address[len("tcp://"):].rsplit(":", 1)
+    host, port = server.address[len("tcp://") :].rsplit(":", 1)
     socks = []
     try:
         for _ in range(3):  # streaming fast to clients that do not read: the streams block in sendall
@@ -524,10 +543,14 @@ def test_replay_lingers_after_an_error_that_closes(daemon, tmp_path):
     path = record_demo(daemon, tmp_path, frames=2)
     more = wire.encode_frame(pb.Envelope(request_id=2, get_stats=pb.GetStats())) * 20000  # ~ 200 kB
     with ReplayServer(path) as server, sonarsim.Client(server.address) as watcher:
-        host, port = server.address[len("tcp://"):].rsplit(":", 1)
-        for first, code in ((wire.encode_frame(pb.Envelope(request_id=1, hello=pb.Hello(protocol_major=2))),
-                             pb.ERROR_CODE_UNSUPPORTED_VERSION),
-                            (b"GARBAGE!" * 4, pb.ERROR_CODE_BAD_MAGIC)):
+        host, port = server.address[len("tcp://") :].rsplit(":", 1)
+        for first, code in (
+            (
+                wire.encode_frame(pb.Envelope(request_id=1, hello=pb.Hello(protocol_major=2))),
+                pb.ERROR_CODE_UNSUPPORTED_VERSION,
+            ),
+            (b"GARBAGE!" * 4, pb.ERROR_CODE_BAD_MAGIC),
+        ):
             with socket.create_connection((host, int(port)), timeout=10) as s:
                 peer = "tcp://{}:{}".format(*s.getsockname())
                 sent = time.monotonic()
@@ -538,7 +561,7 @@ def test_replay_lingers_after_an_error_that_closes(daemon, tmp_path):
                     if not chunk:
                         break
                     data += chunk
-                (_, payload), = split_frames_prefix_payloads(data)
+                ((_, payload),) = split_frames_prefix_payloads(data)
                 assert pb.Envelope.FromString(payload).error.code == code
                 # Half-closed by the server, still read by it: the connection is there for 2 s after the Error.
                 time.sleep(max(0.0, sent + 1.2 - time.monotonic()))

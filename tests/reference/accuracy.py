@@ -75,10 +75,12 @@ def terrain_obj(path: Path, n: int = 521, size: float = 80.0) -> int:
 
 
 def mesh_world(obj: Path) -> str:
-    return (f'<?xml version="1.0"?>\n<sdf version="1.9" xmlns:sonarsim="urn:sonarsim:sdf"><world name="mesh">'
-            f'<model name="terrain"><static>true</static><link name="l"><visual name="v"><geometry><mesh>'
-            f'<uri>{obj.name}</uri></mesh></geometry><sonarsim:reflectivity>0.3</sonarsim:reflectivity>'
-            f'</visual></link></model></world></sdf>\n')
+    return (
+        f'<?xml version="1.0"?>\n<sdf version="1.9" xmlns:sonarsim="urn:sonarsim:sdf"><world name="mesh">'
+        f'<model name="terrain"><static>true</static><link name="l"><visual name="v"><geometry><mesh>'
+        f"<uri>{obj.name}</uri></mesh></geometry><sonarsim:reflectivity>0.3</sonarsim:reflectivity>"
+        f"</visual></link></model></world></sdf>\n"
+    )
 
 
 @dataclass
@@ -104,21 +106,29 @@ def prepare_scenes(work: Path) -> list[Scene]:
     return [
         Scene("flat", "flat seabed, grazing (64 beams × 200 bins, 60° × 20°)", flat / "sonar.yaml"),
         Scene("manifold", "the demo manifold (256 × 500, 120° × 20°)", ROOT / "scenes" / "demo_fls" / "sonar.yaml"),
-        Scene("msis_grid", "the MSIS grid, 40 pings of a turn (1 × 500, 3° × 35°)",
-              ROOT / "scenes" / "demo_msis" / "sonar.yaml", msis=True),
+        Scene(
+            "msis_grid",
+            "the MSIS grid, 40 pings of a turn (1 × 500, 3° × 35°)",
+            ROOT / "scenes" / "demo_msis" / "sonar.yaml",
+            msis=True,
+        ),
         Scene("mesh", f"rough terrain mesh, {triangles} triangles (128 × 300, 90° × 20°)", mesh / "sonar.yaml"),
     ]
 
 
 # --- the daemon --------------------------------------------------------------------------------
 
+
 class Daemon:
     """sonarsimd on a free port with a config and extra flags; its startup lines are kept."""
 
     def __init__(self, build: Path, config: Path, extra: list[str]):
-        self.process = subprocess.Popen([str(build / "sonarsimd"), "--config", str(config),
-                                         "--listen", "tcp://127.0.0.1:0", *extra],
-                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.process = subprocess.Popen(
+            [str(build / "sonarsimd"), "--config", str(config), "--listen", "tcp://127.0.0.1:0", *extra],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
         self.lines = []
         for line in self.process.stdout:
             self.lines.append(line)
@@ -147,8 +157,11 @@ class Daemon:
 def export(build: Path, scene: Scene, work: Path) -> Path:
     prefix = work / scene.name / "scene"
     prefix.parent.mkdir(parents=True, exist_ok=True)
-    subprocess.run([str(build / "sonarsimd"), "--config", str(scene.config), "--export-scene", str(prefix)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [str(build / "sonarsimd"), "--config", str(scene.config), "--export-scene", str(prefix)],
+        check=True,
+        capture_output=True,
+    )
     return prefix
 
 
@@ -164,6 +177,7 @@ def frames_and_times(d: Daemon, pings: int) -> tuple[list, list[float]]:
 
 # --- metrics -----------------------------------------------------------------------------------
 
+
 def first_returns(frame: np.ndarray, peak: float) -> np.ndarray:
     above = frame >= peak * 10 ** (RETURN_DB / 10)
     return np.where(above.any(axis=1), above.argmax(axis=1), -1)
@@ -178,7 +192,7 @@ def metrics(frame: np.ndarray, reference: np.ndarray) -> dict:
     both = (fr >= 0) & (rr >= 0)
     delta = np.abs(fr[both] - rr[both])
     return {
-        "rms_db": float(np.sqrt(np.mean(ratio_db ** 2))),
+        "rms_db": float(np.sqrt(np.mean(ratio_db**2))),
         "signal_bins": int(signal.sum()),
         "missed_bins": int((frame[signal] <= 0).sum()),
         "first_return_mean_bins": float(delta.mean()) if len(delta) else 0.0,
@@ -194,8 +208,10 @@ SAMPLINGS = [(2, 250), (4, 500), (8, 1000), (16, 2000), (32, 4000), (64, 8000)]
 
 def reference_series(ref: Reference, geometries: list[FrameGeometry]) -> list[list[np.ndarray]]:
     """Each sampling's reference frames; frames of the same geometry (a static FLS) are traced once."""
+
     def key(g: FrameGeometry):
         return (g.position, g.orientation_wxyz, tuple(g.azimuth_edges))
+
     distinct = {key(g): g for g in geometries}
     series = []
     for n_az, n_el in SAMPLINGS:
@@ -217,12 +233,20 @@ class Setting:
 def settings_for(scene: Scene, views: int, width: int, height: int) -> list[Setting]:
     out = [Setting(f"automatic ({views} × {width}×{height} px)")]
     for s in (0.25, 0.5, 2.0):
-        out.append(Setting(f"columns ×{s:g} ({max(1, round(width * s))}×{height})",
-                           ["--render-size", f"{max(1, round(width * s))}x{height}"]))
+        out.append(
+            Setting(
+                f"columns ×{s:g} ({max(1, round(width * s))}×{height})",
+                ["--render-size", f"{max(1, round(width * s))}x{height}"],
+            )
+        )
     for s in (0.25, 0.5, 2.0, 4.0):
         if height * s <= 4096:
-            out.append(Setting(f"rows ×{s:g} ({width}×{max(1, round(height * s))})",
-                               ["--render-size", f"{width}x{max(1, round(height * s))}"]))
+            out.append(
+                Setting(
+                    f"rows ×{s:g} ({width}×{max(1, round(height * s))})",
+                    ["--render-size", f"{width}x{max(1, round(height * s))}"],
+                )
+            )
     if not scene.msis:
         for v in (views + 1, 2 * views + 1):
             out.append(Setting(f"views {v} (automatic size)", ["--views", str(v)]))
@@ -248,30 +272,51 @@ def run_scene(build: Path, scene: Scene, work: Path) -> dict:
             series = reference_series(ref, [FrameGeometry.of(f) for f in frames])
             reference_seconds = time.time() - t0
             best = stack(series[-1])
-            convergence = [dict(metrics(stack(s), best), cells_per_beam=a * e)
-                           for s, (a, e) in zip(series[:-1], SAMPLINGS[:-1])]
+            convergence = [
+                dict(metrics(stack(s), best), cells_per_beam=a * e) for s, (a, e) in zip(series[:-1], SAMPLINGS[:-1])
+            ]
         frame = stack([f.data.astype(np.float64) for f in frames])
-        rows.append(dict(setting=setting.label, median_ms=float(np.median(times)),
-                         p95_ms=float(np.percentile(times, 95)), **metrics(frame, best)))
-        print(f"  {scene.name}: {setting.label}: {rows[-1]['median_ms']:.2f} ms, {rows[-1]['rms_db']:.3f} dB RMS",
-              flush=True)
-    return {"scene": scene.name, "title": scene.title, "triangles": scene.triangles, "pings": pings,
-            "reference": {"cells_per_beam": SAMPLINGS[-1][0] * SAMPLINGS[-1][1], "seconds": reference_seconds,
-                          "convergence": convergence},
-            "settings": rows}
+        rows.append(
+            dict(
+                setting=setting.label,
+                median_ms=float(np.median(times)),
+                p95_ms=float(np.percentile(times, 95)),
+                **metrics(frame, best),
+            )
+        )
+        print(
+            f"  {scene.name}: {setting.label}: {rows[-1]['median_ms']:.2f} ms, {rows[-1]['rms_db']:.3f} dB RMS",
+            flush=True,
+        )
+    return {
+        "scene": scene.name,
+        "title": scene.title,
+        "triangles": scene.triangles,
+        "pings": pings,
+        "reference": {
+            "cells_per_beam": SAMPLINGS[-1][0] * SAMPLINGS[-1][1],
+            "seconds": reference_seconds,
+            "convergence": convergence,
+        },
+        "settings": rows,
+    }
 
 
 # --- the report --------------------------------------------------------------------------------
 
+
 def plot(results: list[dict], out: Path) -> list[str]:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
     names = []
-    for key, label, name in (("rms_db", "RMS error over signal bins (dB)", "rms_vs_time.png"),
-                             ("energy_error", "|total energy error|", "energy_vs_time.png")):
+    for key, label, name in (
+        ("rms_db", "RMS error over signal bins (dB)", "rms_vs_time.png"),
+        ("energy_error", "|total energy error|", "energy_vs_time.png"),
+    ):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for r in results:
             t = [s["median_ms"] for s in r["settings"]]
@@ -325,39 +370,57 @@ def cpu_name() -> str:
 
 
 def write_report(results: list[dict], out: Path, machine: str, renderer: str, figures: list[str]) -> None:
-    md = ["# Accuracy: error against run time", "",
-          "Generated by `make report` (tests/reference/accuracy.py); do not edit by hand.", "",
-          f"Machine: {machine}. GL renderer: {renderer}.", "",
-          "Each frame is compared with a brute-force Embree ray tracing of the same acoustic model "
-          "(tests/reference/sonar_reference.py), which shares no code with the renderer. Default terms "
-          "(absorption on, 20 log TVG), so frames are echo energy.", "",
-          "- **RMS dB**: over the bins within 60 dB of the reference's peak; a bin the renderer leaves empty "
-          "counts at −60 dB.",
-          "- **first return**: per beam, the first bin within 40 dB of the peak; mean and largest |Δ| in bins.",
-          "- **energy**: the frame's total energy against the reference's.",
-          "- **time**: the daemon's own stage total per ping (render + readback + binning + model), median and "
-          f"p95 of {PINGS} pings (40 for the MSIS) after one warm-up.", ""]
+    md = [
+        "# Accuracy: error against run time",
+        "",
+        "Generated by `make report` (tests/reference/accuracy.py); do not edit by hand.",
+        "",
+        f"Machine: {machine}. GL renderer: {renderer}.",
+        "",
+        "Each frame is compared with a brute-force Embree ray tracing of the same acoustic model "
+        "(tests/reference/sonar_reference.py), which shares no code with the renderer. Default terms "
+        "(absorption on, 20 log TVG), so frames are echo energy.",
+        "",
+        "- **RMS dB**: over the bins within 60 dB of the reference's peak; a bin the renderer leaves empty "
+        "counts at −60 dB.",
+        "- **first return**: per beam, the first bin within 40 dB of the peak; mean and largest |Δ| in bins.",
+        "- **energy**: the frame's total energy against the reference's.",
+        "- **time**: the daemon's own stage total per ping (render + readback + binning + model), median and "
+        f"p95 of {PINGS} pings (40 for the MSIS) after one warm-up.",
+        "",
+    ]
     for f in figures:
         md.append(f"![{f}](accuracy/{f})")
     md.append("")
     for r in results:
         ref = r["reference"]
-        md += [f"## {r['title']}", "",
-               f"{r['triangles']} triangles. Reference: {ref['cells_per_beam']} cells a beam, "
-               f"{ref['seconds']:.1f} s. Its convergence (each against the finest):", "",
-               "| cells a beam | RMS dB | energy error |", "|---|---|---|"]
+        md += [
+            f"## {r['title']}",
+            "",
+            f"{r['triangles']} triangles. Reference: {ref['cells_per_beam']} cells a beam, "
+            f"{ref['seconds']:.1f} s. Its convergence (each against the finest):",
+            "",
+            "| cells a beam | RMS dB | energy error |",
+            "|---|---|---|",
+        ]
         for c in ref["convergence"]:
             md.append(f"| {c['cells_per_beam']} | {c['rms_db']:.4f} | {c['energy_error']:+.2e} |")
-        md += ["", "| setting | median ms | p95 ms | RMS dB | missed bins | first return mean / max (bins) | energy error |",
-               "|---|---|---|---|---|---|---|"]
+        md += [
+            "",
+            "| setting | median ms | p95 ms | RMS dB | missed bins | first return mean / max (bins) | energy error |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for s in r["settings"]:
-            md.append(f"| {s['setting']} | {s['median_ms']:.2f} | {s['p95_ms']:.2f} | {s['rms_db']:.3f} | "
-                      f"{s['missed_bins']} / {s['signal_bins']} | {s['first_return_mean_bins']:.2f} / "
-                      f"{s['first_return_max_bins']} | {s['energy_error']:+.2e} |")
+            md.append(
+                f"| {s['setting']} | {s['median_ms']:.2f} | {s['p95_ms']:.2f} | {s['rms_db']:.3f} | "
+                f"{s['missed_bins']} / {s['signal_bins']} | {s['first_return_mean_bins']:.2f} / "
+                f"{s['first_return_max_bins']} | {s['energy_error']:+.2e} |"
+            )
         md.append("")
     (out / "accuracy.md").write_text("\n".join(md))
-    (out / "accuracy.json").write_text(json.dumps({"machine": machine, "gl_renderer": renderer,
-                                                   "results": results}, indent=2) + "\n")
+    (out / "accuracy.json").write_text(
+        json.dumps({"machine": machine, "gl_renderer": renderer, "results": results}, indent=2) + "\n"
+    )
 
 
 def main() -> int:

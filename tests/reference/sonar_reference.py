@@ -11,9 +11,10 @@ the renderer shades with: the exported vertex normals, interpolated at the hit) 
 σ(ψ) dΩ / cos ψ (MODEL.md, "Backscatter" and "Materials"). Two more rays, through the cell's lower
 and upper elevation edges (shared with the neighbouring cells), give the ranges the cell spans: when
 one smooth surface spans the cell (the centre's range lies on the chord of the edges') the energy is
-spread evenly between them, else it goes to the bin of the centre's range. With the default terms (absorption on, 20 log TVG, no gain) the model's range
-factor is exactly 1, so this is the frame. As the cells shrink, the sum converges to the integral of
-the echo over the field; accuracy.py shows how fast.
+spread evenly between them, else it goes to the bin of the centre's range. With the default terms
+(absorption on, 20 log TVG, no gain) the model's range factor is exactly 1, so this is the frame.
+As the cells shrink, the sum converges to the integral of the echo over the field; accuracy.py
+shows how fast.
 """
 
 from __future__ import annotations
@@ -55,8 +56,8 @@ class Surface:
         if self.roughness > 0.0:
             c = np.maximum(cos_psi, 1e-12)
             tan2 = (1.0 - c * c) / (c * c)
-            d2 = self.roughness ** 2
-            facet = self.reflection ** 2 / (8 * math.pi * d2 * c ** 4) * np.exp(-tan2 / (2 * d2))
+            d2 = self.roughness**2
+            facet = self.reflection**2 / (8 * math.pi * d2 * c**4) * np.exp(-tan2 / (2 * d2))
             energy = energy + np.where(cos_psi > 0, facet * solid_angle / c, 0.0)
         return energy
 
@@ -80,19 +81,26 @@ class FrameGeometry:
         spacing = (az[-1] - az[0]) / (len(az) - 1) if len(az) > 1 else frame.beam_width
         edges = np.concatenate([az - spacing / 2, [az[-1] + spacing / 2]])
         ranges = np.asarray(frame.ranges, dtype=np.float64)
-        return FrameGeometry(position=tuple(frame.position), orientation_wxyz=tuple(frame.orientation_wxyz),
-                             azimuth_edges=edges, aperture=frame.aperture,
-                             min_range=float(ranges[0] - frame.bin_length / 2), bin_length=frame.bin_length,
-                             bins=len(ranges))
+        return FrameGeometry(
+            position=tuple(frame.position),
+            orientation_wxyz=tuple(frame.orientation_wxyz),
+            azimuth_edges=edges,
+            aperture=frame.aperture,
+            min_range=float(ranges[0] - frame.bin_length / 2),
+            bin_length=frame.bin_length,
+            bins=len(ranges),
+        )
 
 
 def rotation(wxyz) -> np.ndarray:
     w, x, y, z = wxyz
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 class Reference:
@@ -144,9 +152,13 @@ class Reference:
         origins = np.broadcast_to(offset, dirs.shape).astype(np.float32)
         hit = self.scene.run(origins, dirs.astype(np.float32), output=1)
         shape = A.shape
-        return {"prim": hit["primID"].reshape(shape), "range": hit["tfar"].astype(np.float64).reshape(shape),
-                "u": hit["u"].astype(np.float64).reshape(shape), "v": hit["v"].astype(np.float64).reshape(shape),
-                "dirs": dirs.reshape(*shape, 3)}
+        return {
+            "prim": hit["primID"].reshape(shape),
+            "range": hit["tfar"].astype(np.float64).reshape(shape),
+            "u": hit["u"].astype(np.float64).reshape(shape),
+            "v": hit["v"].astype(np.float64).reshape(shape),
+            "dirs": dirs.reshape(*shape, 3),
+        }
 
     def _bin(self, centre: dict, edge: dict, omega: np.ndarray, g: FrameGeometry) -> np.ndarray:
         """Each hit cell's energy, spread evenly over the ranges between its two elevation edges when
@@ -175,8 +187,9 @@ class Reference:
         return spread(start, stop, energy, g.min_range, g.bin_length, g.bins)
 
 
-def spread(start: np.ndarray, stop: np.ndarray, energy: np.ndarray, min_range: float, bin_length: float,
-           bins: int) -> np.ndarray:
+def spread(
+    start: np.ndarray, stop: np.ndarray, energy: np.ndarray, min_range: float, bin_length: float, bins: int
+) -> np.ndarray:
     """Bin energy spread evenly over [start, stop] m (a point where start == stop)."""
     x0 = (start - min_range) / bin_length
     x1 = (stop - min_range) / bin_length

@@ -23,7 +23,6 @@ import warnings
 from pathlib import Path
 
 import crc32c
-
 import sonarsim
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
@@ -41,8 +40,13 @@ class Daemon:
     """sonarsimd on a free loopback port; every stdout and stderr line is kept in `lines`."""
 
     def __init__(self, exe, *args, timeout=60):
-        self.proc = subprocess.Popen([str(exe), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+        self.proc = subprocess.Popen(
+            [str(exe), "--listen", "tcp://127.0.0.1:0", *map(str, args)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            bufsize=1,
+        )
         self.lines: list[str] = []
         self._changed = threading.Condition()
         self._eof = False
@@ -74,8 +78,10 @@ class Daemon:
                 if self._eof or left <= 0:
                     break
                 self._changed.wait(left)
-        raise RuntimeError(f"sonarsimd printed no line with {text!r} within {timeout} s "
-                           f"(exit status {self.proc.poll()}):\n{self.output()}")
+        raise RuntimeError(
+            f"sonarsimd printed no line with {text!r} within {timeout} s "
+            f"(exit status {self.proc.poll()}):\n{self.output()}"
+        )
 
     @property
     def pid(self) -> int:
@@ -217,6 +223,7 @@ def client_stats(stats: pb.Stats, peer: str) -> pb.ClientStats:
 
 # --- graceful shutdown ---------------------------------------------------------------------------
 
+
 def read_to_end(sock) -> tuple[bytes, bool]:
     """What `sock` receives until the peer's FIN, then closes it; and whether it was reset instead."""
     data = bytearray()
@@ -249,10 +256,18 @@ def shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=1024, bins=4096):
         data += rest
         rc, seconds = d.wait()
         frames, partial = split_frames(bytes(data))
-        return {"signal": sig.name, "exit_status": rc, "seconds_to_exit": round(seconds, 2),
-                "said_stopping": "sonarsimd: stopping" in d.output(), "pty_link_before": linked,
-                "pty_link_after": os.path.lexists(link), "frames_received": frames,
-                "partial_frame_bytes": partial, "connection_reset": reset, "frame_bytes": beams * bins * 4}
+        return {
+            "signal": sig.name,
+            "exit_status": rc,
+            "seconds_to_exit": round(seconds, 2),
+            "said_stopping": "sonarsimd: stopping" in d.output(),
+            "pty_link_before": linked,
+            "pty_link_after": os.path.lexists(link),
+            "frames_received": frames,
+            "partial_frame_bytes": partial,
+            "connection_reset": reset,
+            "frame_bytes": beams * bins * 4,
+        }
 
 
 def oculus_messages(data: bytes) -> tuple[list[bytes], int]:
@@ -262,7 +277,7 @@ def oculus_messages(data: bytes) -> tuple[list[bytes], int]:
         size = 16 + struct.unpack_from("<I", data, at + 10)[0]
         if at + size > len(data):
             break
-        messages.append(data[at:at + size])
+        messages.append(data[at : at + size])
         at += size
     return messages, len(data) - at
 
@@ -273,7 +288,9 @@ def head_shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=512, rows=1000, 
     daemon's write blocks (most likely inside a message), then `sig`; the client reads to the end."""
     rng = rows * 0.005  # the head's 5 mm range resolution gives `rows` rows
     config = Path(workdir) / f"oculus-{sig.name}.yaml"
-    config.write_text(f"scene: {DEMO_WORLD}\nheads:\n  - type: oculus\n    listen: tcp://127.0.0.1:0\n    timing: fast\n")
+    config.write_text(
+        f"scene: {DEMO_WORLD}\nheads:\n  - type: oculus\n    listen: tcp://127.0.0.1:0\n    timing: fast\n"
+    )
     with Daemon(exe, "--config", config) as d:
         port = int(d.wait_for("head 'oculus' (Oculus M750d) on tcp://").rsplit(":", 1)[1])
         sock = socket.socket()
@@ -289,14 +306,22 @@ def head_shutdown(exe, workdir: Path, sig=signal.SIGTERM, beams=512, rows=1000, 
         rc, seconds = d.wait()
         messages, partial = oculus_messages(data + rest)
         shapes = {(m["n_beams"], m["n_ranges"]) for m in map(oculus_wire.decode, messages)}
-        return {"signal": sig.name, "exit_status": rc, "seconds_to_exit": round(seconds, 2),
-                "said_stopping": "sonarsimd: stopping" in d.output(),
-                "gave_up": "still open after" in d.output(), "messages_received": len(messages),
-                "message_bytes": len(messages[0]) if messages else 0, "shapes": sorted(shapes),
-                "partial_message_bytes": partial, "connection_reset": reset}
+        return {
+            "signal": sig.name,
+            "exit_status": rc,
+            "seconds_to_exit": round(seconds, 2),
+            "said_stopping": "sonarsimd: stopping" in d.output(),
+            "gave_up": "still open after" in d.output(),
+            "messages_received": len(messages),
+            "message_bytes": len(messages[0]) if messages else 0,
+            "shapes": sorted(shapes),
+            "partial_message_bytes": partial,
+            "connection_reset": reset,
+        }
 
 
 # --- recordings cut short ------------------------------------------------------------------------
+
 
 def recording_interrupted(exe, workdir: Path, sig=signal.SIGKILL, min_frames=3, beams=512, bins=4096, name=""):
     """`sonarsim record` of a fast stream, stopped by `sig` once it holds `min_frames` frames.
@@ -306,8 +331,12 @@ def recording_interrupted(exe, workdir: Path, sig=signal.SIGKILL, min_frames=3, 
     path = Path(workdir) / f"{name or sig.name}.ssrec"
     rng = random.Random(name)
     with Daemon(exe, "--beams", beams, "--bins", bins) as d:
-        rec = subprocess.Popen([str(CLI), "record", d.url, str(path), "--mode", "fast"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        rec = subprocess.Popen(
+            [str(CLI), "record", d.url, str(path), "--mode", "fast"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         deadline = time.monotonic() + 120
         while not (path.exists() and split_frames(path.read_bytes())[0] >= 1 + min_frames):
             if time.monotonic() > deadline or rec.poll() is not None:
@@ -323,13 +352,21 @@ def recording_interrupted(exe, workdir: Path, sig=signal.SIGKILL, min_frames=3, 
         warnings.simplefilter("always")
         read = sum(1 for _ in iter_recording(path)) - 1  # less the ServerInfo
     said = [line for line in out.splitlines() if line.startswith("recorded ")]
-    return {"signal": sig.name, "exit_status": rec.returncode, "frames_in_file": whole - 1,
-            "bytes_after_last_frame": tail, "frames_read": read,
-            "truncation_warnings": sum(issubclass(w.category, TruncatedRecordingWarning) for w in caught),
-            "said": said[0] if said else "", "stderr": err.strip(), "frame_bytes": beams * bins * 4}
+    return {
+        "signal": sig.name,
+        "exit_status": rec.returncode,
+        "frames_in_file": whole - 1,
+        "bytes_after_last_frame": tail,
+        "frames_read": read,
+        "truncation_warnings": sum(issubclass(w.category, TruncatedRecordingWarning) for w in caught),
+        "said": said[0] if said else "",
+        "stderr": err.strip(),
+        "frame_bytes": beams * bins * 4,
+    }
 
 
 # --- serial line noise ---------------------------------------------------------------------------
+
 
 def line_noise(exe, workdir: Path, frames=300, max_burst=64, into_frame=0.1, seed=1):
     """GetConfig requests 1..frames on a pty line, a burst of random bytes before each.
@@ -372,7 +409,7 @@ def line_noise(exe, workdir: Path, frames=300, max_burst=64, into_frame=0.1, see
             if len(out) >= 4096 or i == frames:
                 view = memoryview(out)
                 while view:
-                    view = view[os.write(fd, view):]
+                    view = view[os.write(fd, view) :]
                 out = bytearray()
         deadline = time.monotonic() + 60
         while len(replies) + len(errors) < frames - len(hit) + expected_errors and time.monotonic() < deadline:
@@ -383,15 +420,23 @@ def line_noise(exe, workdir: Path, frames=300, max_burst=64, into_frame=0.1, see
         os.close(fd)
         with sonarsim.Client(d.url) as c:
             line = client_stats(c.stats(), f"pty://{link}")
-    return {"frames_sent": frames, "noise_bytes": noise_bytes, "bursts_into_frames": len(hit),
-            "hit_ids": hit, "reply_ids": [m.request_id for m in replies],
-            "replies_ok": all(m.HasField("sonar_config") for m in replies),
-            "expected_errors": expected_errors, "errors_received": len(errors),
-            "error_codes": sorted({pb.ErrorCode.Name(m.error.code) for m in errors}),
-            "errors_in_stats": line.errors, "seed": seed}
+    return {
+        "frames_sent": frames,
+        "noise_bytes": noise_bytes,
+        "bursts_into_frames": len(hit),
+        "hit_ids": hit,
+        "reply_ids": [m.request_id for m in replies],
+        "replies_ok": all(m.HasField("sonar_config") for m in replies),
+        "expected_errors": expected_errors,
+        "errors_received": len(errors),
+        "error_codes": sorted({pb.ErrorCode.Name(m.error.code) for m in errors}),
+        "errors_in_stats": line.errors,
+        "seed": seed,
+    }
 
 
 # --- client churn --------------------------------------------------------------------------------
+
 
 def _cycle(url, kind, rng):
     """One connection that leaves in one of the ways clients leave."""
@@ -407,7 +452,7 @@ def _cycle(url, kind, rng):
         sock.sendall(wire.encode_frame(envelope(request_id=1, ping_request=pb.PingRequest())))
     elif kind == "half_frame":  # gone in the middle of sending a frame
         frame = wire.encode_frame(envelope(request_id=1, get_stats=pb.GetStats()))
-        sock.sendall(frame[:rng.randint(1, len(frame) - 1)])
+        sock.sendall(frame[: rng.randint(1, len(frame) - 1)])
     elif kind == "garbage":  # a framing error: the daemon closes it
         sock.sendall(rng.randbytes(64))
     sock.close()
@@ -436,12 +481,21 @@ def churn(exe, cycles=200, warmup=25, seed=2):
             rss1 = d.rss_kib()
             stats = observer.stats()
             alive = observer.ping().data.shape
-    return {"cycles": cycles, "seconds": round(seconds, 1), "fds_before": fds0, "fds_after": fds1,
-            "rss_before_kib": rss0, "rss_after_kib": rss1, "connections_counted": stats.connections - connections0,
-            "clients_left": len(stats.clients), "observer_ping_shape": list(alive)}
+    return {
+        "cycles": cycles,
+        "seconds": round(seconds, 1),
+        "fds_before": fds0,
+        "fds_after": fds1,
+        "rss_before_kib": rss0,
+        "rss_after_kib": rss1,
+        "connections_counted": stats.connections - connections0,
+        "clients_left": len(stats.clients),
+        "observer_ping_shape": list(alive),
+    }
 
 
 # --- many subscribers, one stalled ---------------------------------------------------------------
+
 
 def subscribers(exe, count=32, seconds=6.0, beams=64, bins=250, mode=pb.STREAM_MODE_REALTIME):
     """`count` subscribers, the first never reading. Over `seconds`: each reader's frame rate
@@ -466,21 +520,40 @@ def subscribers(exe, count=32, seconds=6.0, beams=64, bins=250, mode=pb.STREAM_M
             for r in readers:
                 s = client_stats(stats, r.peer)
                 numbers = [n for _, n in r.arrivals]
-                per_reader.append({"rate": r.frames_between(t0, t1) / (t1 - t0), "received": len(r.arrivals),
-                                   "frames_sent": s.frames_sent, "frames_dropped": s.frames_dropped,
-                                   "ping_span": numbers[-1] - numbers[0] + 1 if numbers else 0})
+                per_reader.append(
+                    {
+                        "rate": r.frames_between(t0, t1) / (t1 - t0),
+                        "received": len(r.arrivals),
+                        "frames_sent": s.frames_sent,
+                        "frames_dropped": s.frames_dropped,
+                        "ping_span": numbers[-1] - numbers[0] + 1 if numbers else 0,
+                    }
+                )
             for r in readers:
                 r.close()
             stalled.close()
     rates = sorted(r["rate"] for r in per_reader)
-    return {"subscribers": count, "seconds": seconds, "frame": [beams, bins], "mode": pb.StreamMode.Name(mode),
-            "ping_rate_configured": ping_rate, "pings_per_s": (pings1 - pings0) / (t1 - t0),
-            "reader_rate_min": rates[0], "reader_rate_median": rates[len(rates) // 2], "reader_rate_max": rates[-1],
-            "readers": per_reader, "stalled_frames_sent": held.frames_sent, "stalled_frames_dropped": held.frames_dropped,
-            "frames_dropped_total": stats.frames_dropped, "rss_before_kib": rss0, "rss_during_kib": rss1}
+    return {
+        "subscribers": count,
+        "seconds": seconds,
+        "frame": [beams, bins],
+        "mode": pb.StreamMode.Name(mode),
+        "ping_rate_configured": ping_rate,
+        "pings_per_s": (pings1 - pings0) / (t1 - t0),
+        "reader_rate_min": rates[0],
+        "reader_rate_median": rates[len(rates) // 2],
+        "reader_rate_max": rates[-1],
+        "readers": per_reader,
+        "stalled_frames_sent": held.frames_sent,
+        "stalled_frames_dropped": held.frames_dropped,
+        "frames_dropped_total": stats.frames_dropped,
+        "rss_before_kib": rss0,
+        "rss_during_kib": rss1,
+    }
 
 
 # --- pose flood ----------------------------------------------------------------------------------
+
 
 def flood_z(n: int) -> float:
     """The vehicle's z in the flood's pose n: 5 m up, 10 µm higher each pose (2 m at 200 000)."""
@@ -492,7 +565,7 @@ def _flood(url, rate, seconds, sent):
     sock = socket.create_connection(address(url))
     per_batch = max(1, round(rate / 100))
     start, n = time.monotonic(), 0
-    while (now := time.monotonic()) - start < seconds:
+    while time.monotonic() - start < seconds:
         batch = bytearray()
         for _ in range(per_batch):
             pose = pb.Pose(stamp=n * 1e-4, vehicle=sonarsim.client.pose3((0.0, 0.0, flood_z(n))))
@@ -509,6 +582,7 @@ def pose_flood(exe, rate=10000.0, seconds=3.0):
     sending `rate` poses a second; then one ping shows the last pose of the flood is the one in force."""
     with Daemon(exe) as d:
         with sonarsim.Client(d.url) as pinger:
+
             def lockstep():
                 n, start = 0, time.monotonic()
                 while time.monotonic() - start < seconds:
@@ -537,6 +611,14 @@ def pose_flood(exe, rate=10000.0, seconds=3.0):
             deadline = time.monotonic() + 10  # for the daemon to read the flood's last bytes
             while abs((last := pinger.ping()).position[2] - last_z) > 1e-6 and time.monotonic() < deadline:
                 time.sleep(0.2)
-    return {"rate_asked": rate, "seconds": seconds, "poses_sent": sent.value, "flood_seconds": 2 * seconds + 1.5,
-            "poses_per_s": sent.value / (2 * seconds + 1.5), "quiet": quiet, "flooded": flooded,
-            "last_ping_z": last.position[2], "last_pose_z": last_z}
+    return {
+        "rate_asked": rate,
+        "seconds": seconds,
+        "poses_sent": sent.value,
+        "flood_seconds": 2 * seconds + 1.5,
+        "poses_per_s": sent.value / (2 * seconds + 1.5),
+        "quiet": quiet,
+        "flooded": flooded,
+        "last_ping_z": last.position[2],
+        "last_pose_z": last_z,
+    }

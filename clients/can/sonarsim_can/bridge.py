@@ -107,8 +107,9 @@ class Bridge:
 
     async def _pose_loop(self) -> None:
         self.pose = await self._start_pose()
-        logger.info("vehicle at (%.2f, %.2f, %.2f) m, heading %.1f°", *self.pose.position(),
-                    math.degrees(self.pose.heading))
+        logger.info(
+            "vehicle at (%.2f, %.2f, %.2f) m, heading %.1f°", *self.pose.position(), math.degrees(self.pose.heading)
+        )
         if self.options.z is not None:
             self._pose_changed.set()  # the vehicle goes to its z now, not at the bus's first change
         away = False

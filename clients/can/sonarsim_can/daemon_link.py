@@ -50,8 +50,11 @@ class DaemonLink:
             frame = client.ping()
             mount = client.config(frame.sonar).mount
             position, q = vehicle_from_sonar(
-                frame.position, frame.orientation_wxyz, (mount.position.x, mount.position.y, mount.position.z),
-                (mount.orientation.w, mount.orientation.x, mount.orientation.y, mount.orientation.z))
+                frame.position,
+                frame.orientation_wxyz,
+                (mount.position.x, mount.position.y, mount.position.z),
+                (mount.orientation.w, mount.orientation.x, mount.orientation.y, mount.orientation.z),
+            )
             return position, quaternion_rpy(q)
 
         return self._call(read)

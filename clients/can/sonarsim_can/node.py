@@ -57,8 +57,7 @@ class CanTransport(PythonCanAsyncIOClient):
             except (can.CanError, OSError):
                 pass  # its port has gone: nothing left to close
         logger.info("opening %s %s", self.interface, self.channel)
-        self.bus = await asyncio.to_thread(can.Bus, interface=self.interface, channel=self.channel,
-                                           **self.can_options)
+        self.bus = await asyncio.to_thread(can.Bus, interface=self.interface, channel=self.channel, **self.can_options)
 
     async def _receive_impl(self):
         try:
@@ -112,8 +111,9 @@ def sending_address(device: N2KDevice) -> int | None:
     return device._claimer.send_address  # pylint: disable=protected-access
 
 
-def water_depth(sid: int, depth: float | None, offset: float | None, max_range: float | None,
-                source: int) -> NMEA2000Message:
+def water_depth(
+    sid: int, depth: float | None, offset: float | None, max_range: float | None, source: int
+) -> NMEA2000Message:
     """PGN 128267 Water Depth from `source` (docs/device-protocols.md §5.3): depth below the transducer
     (m), offset (m, + transducer to waterline, − transducer to keel) and the maximum range (m).
     None, or a value the field cannot hold, is sent as "data not available"."""
@@ -126,5 +126,6 @@ def water_depth(sid: int, depth: float | None, offset: float | None, max_range: 
     # Values only, as floats: nmea2000 2026.10.3 encodes a whole-number value that comes with an
     # equal raw_value (as its decoder reports them) as the raw wire number, e.g. a 50 m range as 500 m.
     fields = [NMEA2000Field(key, value=None if v is None else float(v)) for key, v in values.items()]
-    return NMEA2000Message(PGN=WATER_DEPTH, id="waterDepth", priority=WATER_DEPTH_PRIORITY, source=source,
-                           destination=255, fields=fields)
+    return NMEA2000Message(
+        PGN=WATER_DEPTH, id="waterDepth", priority=WATER_DEPTH_PRIORITY, source=source, destination=255, fields=fields
+    )

@@ -47,8 +47,11 @@ def geodetic_to_enu(lat: float, lon: float, lat0: float, lon0: float) -> tuple[f
 
     def ecef(phi: float, lam: float) -> tuple[float, float, float]:
         n = WGS84_A / math.sqrt(1 - WGS84_E2 * math.sin(phi) ** 2)  # prime vertical radius
-        return (n * math.cos(phi) * math.cos(lam), n * math.cos(phi) * math.sin(lam),
-                n * (1 - WGS84_E2) * math.sin(phi))
+        return (
+            n * math.cos(phi) * math.cos(lam),
+            n * math.cos(phi) * math.sin(lam),
+            n * (1 - WGS84_E2) * math.sin(phi),
+        )
 
     phi0, lam0 = math.radians(lat0), math.radians(lon0)
     p, o = ecef(math.radians(lat), math.radians(lon)), ecef(phi0, lam0)
@@ -61,9 +64,11 @@ def geodetic_to_enu(lat: float, lon: float, lat0: float, lon0: float) -> tuple[f
 def quaternion_rpy(q: Sequence[float]) -> tuple[float, float, float]:
     """Roll, pitch, yaw (rad, Z-Y-X as sonarsim.pose3 builds them) of the unit quaternion (w, x, y, z)."""
     w, x, y, z = q
-    return (math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
-            math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x)))),
-            math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+    return (
+        math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)),
+        math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x)))),
+        math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)),
+    )
 
 
 @dataclass

@@ -233,10 +233,16 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="sonarsim-slcan-bus",
         description="A virtual CAN bus on pseudo-terminals, each a Lawicel/SLCAN adapter (python-can "
-        "interface 'slcan'). Every frame one port sends, the others receive.")
+        "interface 'slcan'). Every frame one port sends, the others receive.",
+    )
     parser.add_argument("--ports", type=int, default=2, help="how many ptys (default 2, or as many as --link)")
-    parser.add_argument("--link", action="append", default=[], metavar="PATH",
-                        help="a symlink to make to the next port's pty (repeatable)")
+    parser.add_argument(
+        "--link",
+        action="append",
+        default=[],
+        metavar="PATH",
+        help="a symlink to make to the next port's pty (repeatable)",
+    )
     args = parser.parse_args(argv)
     if args.ports < 1:
         parser.error("--ports: at least 1")

@@ -2,12 +2,12 @@
 // then takes a few streamed frames, and prints what it got.
 //
 //   sonarsim-client-example [tcp://127.0.0.1:4750] [FRAMES]
-#include <sonarsim/client.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
+
+#include <sonarsim/client.hpp>
 
 int main(int argc, char** argv) {
     const std::string url = argc > 1 ? argv[1] : "tcp://127.0.0.1:4750";
@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
     try {
         sonarsim::Client client(url);
         std::printf("server %s, protocol %u.%u, GL %s\n", client.info().server_version().c_str(),
-                    client.info().protocol_major(), client.info().protocol_minor(), client.info().gl_renderer().c_str());
+                    client.info().protocol_major(), client.info().protocol_minor(),
+                    client.info().gl_renderer().c_str());
         for (const auto& s : client.info().sonars())
             std::printf("  sonar '%s': %u beams x %u bins, %.1f-%.1f m\n", s.name().c_str(), s.beams(), s.bins(),
                         s.min_range(), s.max_range());

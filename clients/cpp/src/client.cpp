@@ -1,9 +1,9 @@
 #include "sonarsim/client.hpp"
 
-#include <asio.hpp>
-
 #include <cmath>
 #include <cstring>
+
+#include <asio.hpp>
 
 #include "sonarsim_protocol/framing.hpp"
 
@@ -32,7 +32,8 @@ v1::Pose3 pose(double x, double y, double z, double roll, double pitch, double y
     return p;
 }
 
-Client::Client(const std::string& url, const std::string& name, const std::string& token) : connection_(std::make_unique<Connection>()) {
+Client::Client(const std::string& url, const std::string& name, const std::string& token)
+    : connection_(std::make_unique<Connection>()) {
     const std::string scheme = "tcp://";
     const auto colon = url.rfind(':');
     if (url.rfind(scheme, 0) != 0 || colon == std::string::npos || colon < scheme.size())
@@ -73,7 +74,8 @@ v1::Envelope Client::request(v1::Envelope message, v1::Envelope::BodyCase expect
     for (;;) {
         v1::Envelope reply = receive();
         if (reply.request_id() != id) {
-            if (reply.request_id() == 0 && reply.has_sonar_frame()) streamed_.push_back(std::move(reply));
+            if (reply.request_id() == 0 && reply.has_sonar_frame())
+                streamed_.push_back(std::move(reply));
             else if (reply.request_id() == 0 && reply.has_error())
                 throw ServerError(reply.error().code(), reply.error().text());
             // Else a reply to a request that threw before it came: stale.

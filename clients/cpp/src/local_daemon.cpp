@@ -1,12 +1,12 @@
 #include "sonarsim/local_daemon.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <algorithm>
-#include <stdexcept>
 
 extern char** environ;
 

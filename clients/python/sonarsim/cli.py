@@ -27,8 +27,18 @@ from typing import Iterator
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.client import (DEFAULT_URL, Client, ServerError, decode_frame, enum_names, parse_url, ping_rate,
-                             rotate, token_from, vehicle_from_sonar)
+from sonarsim.client import (
+    DEFAULT_URL,
+    Client,
+    ServerError,
+    decode_frame,
+    enum_names,
+    parse_url,
+    ping_rate,
+    rotate,
+    token_from,
+    vehicle_from_sonar,
+)
 from sonarsim.frame import Frame
 
 PROG = "sonarsim"
@@ -107,6 +117,7 @@ def _config_of(info: pb.ServerInfo, sonar: str) -> pb.SonarConfig | None:
 
 # --- view ----------------------------------------------------------------------------------------------------
 
+
 def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
@@ -117,8 +128,12 @@ def _driven(client: Client, sonar: str, config: pb.SonarConfig, speed: float) ->
     first = client.ping(sonar)
     yield first
     m = config.mount
-    start, q = vehicle_from_sonar(first.position, first.orientation_wxyz, (m.position.x, m.position.y, m.position.z),
-                                  (m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z))
+    start, q = vehicle_from_sonar(
+        first.position,
+        first.orientation_wxyz,
+        (m.position.x, m.position.y, m.position.z),
+        (m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z),
+    )
     ahead = rotate(q, (1.0, 0.0, 0.0))
     level = math.hypot(ahead[0], ahead[1])
     if level < 1e-9:
@@ -192,8 +207,7 @@ def _view(args) -> int:
     def draw(shown: Frame):
         if fall is not None:
             return waterfall_image(fall, size=args.size, db_range=args.db_range, labels=not args.no_grid)
-        return fan_image(shown, size=args.size, db_range=args.db_range, rings=not args.no_grid,
-                         labels=not args.no_grid)
+        return fan_image(shown, size=args.size, db_range=args.db_range, rings=not args.no_grid, labels=not args.no_grid)
 
     writer = None
     size = None
@@ -241,14 +255,14 @@ def _view(args) -> int:
         image = draw(last)
         if not cv2.imwrite(out, image):
             raise CliError(f"cannot write {out}")
-        print(f"wrote {out}: ping {frame.ping_number}, "
-              f"{image.shape[1]}x{image.shape[0]}", flush=True)
+        print(f"wrote {out}: ping {frame.ping_number}, " f"{image.shape[1]}x{image.shape[0]}", flush=True)
     if frames_wanted is not None and count < frames_wanted:
         print(f"{PROG} view: {source} ended after {count} of {frames_wanted} frames", file=sys.stderr)
     return 0
 
 
 # --- record --------------------------------------------------------------------------------------------------
+
 
 def _record(args) -> int:
     from sonarsim.recording import Recorder
@@ -291,6 +305,7 @@ def _record(args) -> int:
 
 # --- replay --------------------------------------------------------------------------------------------------
 
+
 def _replay(args) -> int:
     from sonarsim.replay import ReplayServer
 
@@ -302,8 +317,9 @@ def _replay(args) -> int:
     signal.signal(signal.SIGINT, handler)
     signal.signal(signal.SIGTERM, handler)
     try:
-        server = ReplayServer(args.file, listen=args.listen, pace="fast" if args.fast else "recorded",
-                              loop=not args.no_loop)
+        server = ReplayServer(
+            args.file, listen=args.listen, pace="fast" if args.fast else "recorded", loop=not args.no_loop
+        )
     except FileNotFoundError as e:
         raise CliError(f"{args.file}: {e.strerror}") from None
     counts = {k: len(v) for k, v in server.frames.items()}
@@ -316,6 +332,7 @@ def _replay(args) -> int:
 
 
 # --- info ----------------------------------------------------------------------------------------------------
+
 
 def _rpy_deg(q: pb.Quaternion) -> tuple:
     w, x, y, z = q.w, q.x, q.y, q.z
@@ -338,26 +355,45 @@ def _describe_sonar(c: pb.SonarConfig) -> list[str]:
         f"  range {c.min_range:g} to {c.max_range:g} m, sound speed {c.sound_speed:g} m/s",
         f"  frequency {c.frequency / 1e3:g} kHz, gain {c.gain_db:g} dB, seed {c.seed}",
         f"  ping rate {ping_rate(c):g} Hz (max {c.max_ping_rate:g} Hz)",
-        f"  data {dtype}" + (f" over {c.db_min:g} to {c.db_max:g} dB" if c.dtype != pb.DATA_TYPE_F32 else
-                             f" (u8/u16 would span {c.db_min:g} to {c.db_max:g} dB)"),
+        f"  data {dtype}"
+        + (
+            f" over {c.db_min:g} to {c.db_max:g} dB"
+            if c.dtype != pb.DATA_TYPE_F32
+            else f" (u8/u16 would span {c.db_min:g} to {c.db_max:g} dB)"
+        ),
         f"  mount x {p.x:g} y {p.y:g} z {p.z:g} m, roll {r:.4g} pitch {pt:.4g} yaw {y:.4g} deg",
     ]
     a = c.acoustics
-    terms = [n for n, on in (("absorption", a.absorption), ("beam pattern", a.beam_pattern),
-                             ("speckle", a.speckle), ("noise floor", a.noise_floor)) if on]
-    lines.append(f"  acoustics {pb.EchoLaw.Name(a.law).replace('ECHO_LAW_', '').lower()}, "
-                 f"tvg {pb.Tvg.Name(a.tvg).replace('TVG_', '').lower()}"
-                 + (f", pulse {a.pulse_length * 1e6:g} us" if a.pulse_length else "")
-                 + (", " + ", ".join(terms) if terms else ""))
+    terms = [
+        n
+        for n, on in (
+            ("absorption", a.absorption),
+            ("beam pattern", a.beam_pattern),
+            ("speckle", a.speckle),
+            ("noise floor", a.noise_floor),
+        )
+        if on
+    ]
+    lines.append(
+        f"  acoustics {pb.EchoLaw.Name(a.law).replace('ECHO_LAW_', '').lower()}, "
+        f"tvg {pb.Tvg.Name(a.tvg).replace('TVG_', '').lower()}"
+        + (f", pulse {a.pulse_length * 1e6:g} us" if a.pulse_length else "")
+        + (", " + ", ".join(terms) if terms else "")
+    )
     if c.type == pb.SONAR_TYPE_SSS:
-        lines[1] = (f"  port and starboard beams {math.degrees(c.fov):g} x {math.degrees(c.aperture):g} deg "
-                    f"(along x across track), tilted {math.degrees(c.tilt):g} deg down")
+        lines[1] = (
+            f"  port and starboard beams {math.degrees(c.fov):g} x {math.degrees(c.aperture):g} deg "
+            f"(along x across track), tilted {math.degrees(c.tilt):g} deg down"
+        )
     if c.type == pb.SONAR_TYPE_MSIS:
         lines[1] = f"  beam {math.degrees(c.fov):g} x {math.degrees(c.aperture):g} deg"
         sector = "" if c.scan_mode != pb.SCAN_MODE_SECTOR else f" to {math.degrees(c.sector_stop):g}"
-        lines.insert(2, f"  scan {pb.ScanMode.Name(c.scan_mode).replace('SCAN_MODE_', '').lower()} from "
-                        f"{math.degrees(c.sector_start):g}{sector} deg in {math.degrees(c.step):g} deg steps, "
-                        f"{c.motor_step_time * 1e3:g} ms a step")
+        lines.insert(
+            2,
+            f"  scan {pb.ScanMode.Name(c.scan_mode).replace('SCAN_MODE_', '').lower()} from "
+            f"{math.degrees(c.sector_start):g}{sector} deg in {math.degrees(c.step):g} deg steps, "
+            f"{c.motor_step_time * 1e3:g} ms a step",
+        )
     return lines
 
 
@@ -376,38 +412,55 @@ def _info(args) -> int:
     ]
     for c in info.sonars:
         out += _describe_sonar(c)
-    out.append(f"stats: up {stats.uptime:.1f} s, {stats.connections} connections, "
-               f"{stats.frames_dropped} frames dropped")
+    out.append(
+        f"stats: up {stats.uptime:.1f} s, {stats.connections} connections, " f"{stats.frames_dropped} frames dropped"
+    )
     for s in stats.sonars:
         t = s.mean
-        out.append(f"  sonar {s.sonar}: {s.pings} pings, {s.ping_rate:g} Hz; mean ms: render {t.render_ms:.2f}, "
-                   f"readback {t.readback_ms:.2f}, binning {t.binning_ms:.2f}, encode {t.encode_ms:.2f}, "
-                   f"total {t.total_ms:.2f}")
+        out.append(
+            f"  sonar {s.sonar}: {s.pings} pings, {s.ping_rate:g} Hz; mean ms: render {t.render_ms:.2f}, "
+            f"readback {t.readback_ms:.2f}, binning {t.binning_ms:.2f}, encode {t.encode_ms:.2f}, "
+            f"total {t.total_ms:.2f}"
+        )
     for c in stats.clients:
-        out.append(f"  client {c.id} {c.peer}: {c.frames_sent} frames sent, {c.frames_dropped} dropped, "
-                   f"{c.bytes_sent} bytes, {c.errors} errors")
+        out.append(
+            f"  client {c.id} {c.peer}: {c.frames_sent} frames sent, {c.frames_dropped} dropped, "
+            f"{c.bytes_sent} bytes, {c.errors} errors"
+        )
     print("\n".join(out), flush=True)
     return 0
 
 
 # --- main ----------------------------------------------------------------------------------------------------
 
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=PROG, description="View, record, replay and inspect a sonarsim server.")
-    p.add_argument("--wait", type=float, default=0.0, metavar="S",
-                   help="keep trying to connect for S seconds while the server starts (default 0)")
-    p.add_argument("--token-file", metavar="FILE",
-                   help="file holding the server's token, needed to drive it (set poses, ping in lockstep); "
-                        "default: $SONARSIM_TOKEN")
+    p.add_argument(
+        "--wait",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="keep trying to connect for S seconds while the server starts (default 0)",
+    )
+    p.add_argument(
+        "--token-file",
+        metavar="FILE",
+        help="file holding the server's token, needed to drive it (set poses, ping in lockstep); "
+        "default: $SONARSIM_TOKEN",
+    )
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
     modes = enum_names(pb.StreamMode, "STREAM_MODE_")
 
-    v = sub.add_parser("view", help="draw fan images: a window, a PNG or an MP4",
-                       description="Subscribe and draw fan images (forward up, starboard right, dB below the "
-                                   "peak). With a display and no --out: a window (q or Esc quits). Otherwise: "
-                                   "--out FILE.png gets the last of --frames (default 1; an MSIS: a whole scan) frames; FILE.mp4 a "
-                                   "video of --frames (default 50). A side-scan sonar is drawn as its waterfall, "
-                                   "in metres along-track (port left, newest on top).")
+    v = sub.add_parser(
+        "view",
+        help="draw fan images: a window, a PNG or an MP4",
+        description="Subscribe and draw fan images (forward up, starboard right, dB below the "
+        "peak). With a display and no --out: a window (q or Esc quits). Otherwise: "
+        "--out FILE.png gets the last of --frames (default 1; an MSIS: a whole scan) frames; FILE.mp4 a "
+        "video of --frames (default 50). A side-scan sonar is drawn as its waterfall, "
+        "in metres along-track (port left, newest on top).",
+    )
     v.add_argument("url", nargs="?", type=_url, default=DEFAULT_URL, help=f"server (default {DEFAULT_URL})")
     v.add_argument("--recording", metavar="FILE", help="view a recording instead of a server")
     v.add_argument("--out", metavar="FILE", help="write FILE.png (or any image cv2 writes) or FILE.mp4")
@@ -418,16 +471,26 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--db-range", type=_positive_float, default=50.0, metavar="DB", help="dB shown (default 50)")
     v.add_argument("--fps", type=_positive_float, help="MP4 frame rate (default: the sonar's ping rate)")
     v.add_argument("--no-grid", action="store_true", help="no range rings, bearing lines or labels")
-    v.add_argument("--drive", type=_positive_float, metavar="M_S",
-                   help="ping in lockstep while driving the vehicle level along its heading at M_S m/s from "
-                        "where it is (a still image of an SSS: until its waterfall is as long as it is wide)")
-    v.add_argument("--seabed-z", type=float, metavar="Z",
-                   help="SSS: draw ground range over a flat seabed at height Z (ENU, m) instead of slant range")
+    v.add_argument(
+        "--drive",
+        type=_positive_float,
+        metavar="M_S",
+        help="ping in lockstep while driving the vehicle level along its heading at M_S m/s from "
+        "where it is (a still image of an SSS: until its waterfall is as long as it is wide)",
+    )
+    v.add_argument(
+        "--seabed-z",
+        type=float,
+        metavar="Z",
+        help="SSS: draw ground range over a flat seabed at height Z (ENU, m) instead of slant range",
+    )
     v.set_defaults(func=_view)
 
-    r = sub.add_parser("record", help="record frames losslessly to a file",
-                       description="Subscribe and record every frame, as received, until --frames, --duration "
-                                   "or Ctrl-C.")
+    r = sub.add_parser(
+        "record",
+        help="record frames losslessly to a file",
+        description="Subscribe and record every frame, as received, until --frames, --duration " "or Ctrl-C.",
+    )
     r.add_argument("url", type=_url, help=f"server, e.g. {DEFAULT_URL}")
     r.add_argument("file", help="recording to write (.ssrec)")
     r.add_argument("--frames", type=_positive_int, metavar="N", help="stop after N frames")
@@ -437,13 +500,22 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--rate", type=float, default=0.0, metavar="HZ", help="most frames a second (0 = no cap)")
     r.set_defaults(func=_record)
 
-    p_replay = sub.add_parser("replay", help="serve a recording like sonarsimd",
-                              description="Serve a recording over TCP until SIGINT or SIGTERM.")
+    p_replay = sub.add_parser(
+        "replay",
+        help="serve a recording like sonarsimd",
+        description="Serve a recording over TCP until SIGINT or SIGTERM.",
+    )
     p_replay.add_argument("file", help="recording (.ssrec)")
-    p_replay.add_argument("--listen", type=_url, default=DEFAULT_URL, metavar="URL",
-                          help=f"tcp://HOST:PORT (default {DEFAULT_URL}; port 0: any free one)")
-    p_replay.add_argument("--fast", action="store_true", help="stream as fast as clients read, not at the "
-                                                              "recorded pace")
+    p_replay.add_argument(
+        "--listen",
+        type=_url,
+        default=DEFAULT_URL,
+        metavar="URL",
+        help=f"tcp://HOST:PORT (default {DEFAULT_URL}; port 0: any free one)",
+    )
+    p_replay.add_argument(
+        "--fast", action="store_true", help="stream as fast as clients read, not at the " "recorded pace"
+    )
     p_replay.add_argument("--no-loop", action="store_true", help="end streams after the last frame")
     p_replay.set_defaults(func=_replay)
 

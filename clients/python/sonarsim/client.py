@@ -50,8 +50,12 @@ def _multiply(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, flo
     """The Hamilton product of quaternions (w, x, y, z)."""
     aw, ax, ay, az = a
     bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
 
 def rotate(q: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
@@ -60,8 +64,9 @@ def rotate(q: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]
     return x, y, z
 
 
-def vehicle_from_sonar(sonar_position: Sequence[float], sonar_q: Sequence[float],
-                       mount_position: Sequence[float], mount_q: Sequence[float]):
+def vehicle_from_sonar(
+    sonar_position: Sequence[float], sonar_q: Sequence[float], mount_position: Sequence[float], mount_q: Sequence[float]
+):
     """The vehicle's pose in the world, (position, quaternion), from a sonar's pose in the world and
     its mount on the vehicle (sonar = vehicle · mount, protocol/README.md). A mount quaternion of all
     zeros, a Pose3 whose orientation was never set, is the identity."""
@@ -74,7 +79,7 @@ def vehicle_from_sonar(sonar_position: Sequence[float], sonar_q: Sequence[float]
 
 def enum_names(enum, prefix: str) -> list[str]:
     """The names a user types for an enum of the schema: DATA_TYPE_U16 -> "u16"."""
-    return [n[len(prefix):].lower() for n in enum.keys() if not n.endswith("UNSPECIFIED")]
+    return [n[len(prefix) :].lower() for n in enum.keys() if not n.endswith("UNSPECIFIED")]
 
 
 def _enum_value(enum, prefix: str, name: str) -> int:
@@ -97,10 +102,13 @@ def decode_frame(m: pb.SonarFrame) -> Frame:
     shape = (m.beams, m.bins)
     width = {pb.DATA_TYPE_F32: 4, pb.DATA_TYPE_F32_DB: 4, pb.DATA_TYPE_U16: 2, pb.DATA_TYPE_U8: 1}.get(m.dtype)
     if width is None:
-        raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE, f"frame dtype {m.dtype} is not f32, u16, u8 or f32_db")
+        raise wire.ProtocolError(
+            pb.ERROR_CODE_MALFORMED_MESSAGE, f"frame dtype {m.dtype} is not f32, u16, u8 or f32_db"
+        )
     if len(m.data) != m.beams * m.bins * width:
-        raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE,
-                                 f"frame data has {len(m.data)} bytes, expected {m.beams * m.bins * width}")
+        raise wire.ProtocolError(
+            pb.ERROR_CODE_MALFORMED_MESSAGE, f"frame data has {len(m.data)} bytes, expected {m.beams * m.bins * width}"
+        )
     codes = None
     if m.dtype == pb.DATA_TYPE_F32:
         data = np.frombuffer(m.data, dtype="<f4").reshape(shape)
@@ -191,10 +199,10 @@ class _Serial:
 class Address:
     """Where a server is: ``tcp://HOST:PORT`` or ``serial:///dev/ttyX?baud=N``."""
 
-    scheme: str        # "tcp" or "serial"
-    host: str = ""     # tcp
-    port: int = 0      # tcp
-    path: str = ""     # serial
+    scheme: str  # "tcp" or "serial"
+    host: str = ""  # tcp
+    port: int = 0  # tcp
+    path: str = ""  # serial
     baud: int = 115200  # serial
 
 
@@ -250,8 +258,9 @@ class Client:
     (protocol/README.md, Access). A wrong one raises ServerError here.
     """
 
-    def __init__(self, url: str = DEFAULT_URL, timeout: float = 30.0, name: str = "sonarsim-python",
-                 token: str | None = None):
+    def __init__(
+        self, url: str = DEFAULT_URL, timeout: float = 30.0, name: str = "sonarsim-python", token: str | None = None
+    ):
         self.url = url
         self._link = _open(url, timeout)
         self._next_id = 1
@@ -321,8 +330,9 @@ class Client:
             if reply.HasField("error"):
                 raise ServerError(reply.error.code, reply.error.text)
             if reply.WhichOneof("body") != expected:
-                raise wire.ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE,
-                                         f"expected {expected}, got {reply.WhichOneof('body')}")
+                raise wire.ProtocolError(
+                    pb.ERROR_CODE_MALFORMED_MESSAGE, f"expected {expected}, got {reply.WhichOneof('body')}"
+                )
             return reply
 
     def config(self, sonar: str = "") -> pb.SonarConfig:
@@ -357,16 +367,27 @@ class Client:
                 setattr(m.set_config.config, key, value)
         return self._request(m, "sonar_config").sonar_config
 
-    def set_pose(self, position: Sequence[float] = (0, 0, 0), rpy: Sequence[float] = (0, 0, 0),
-                 stamp: float = 0.0, vehicle: pb.Pose3 | None = None) -> None:
+    def set_pose(
+        self,
+        position: Sequence[float] = (0, 0, 0),
+        rpy: Sequence[float] = (0, 0, 0),
+        stamp: float = 0.0,
+        vehicle: pb.Pose3 | None = None,
+    ) -> None:
         """The vehicle's pose in the world (ENU), for every sonar on it."""
         m = pb.Envelope()
         m.pose.stamp = stamp
         m.pose.vehicle.CopyFrom(vehicle if vehicle is not None else pose3(position, rpy))
         self.send(m)
 
-    def ping(self, sonar: str = "", position: Sequence[float] | None = None, rpy: Sequence[float] = (0, 0, 0),
-             stamp: float = 0.0, vehicle: pb.Pose3 | None = None) -> Frame:
+    def ping(
+        self,
+        sonar: str = "",
+        position: Sequence[float] | None = None,
+        rpy: Sequence[float] = (0, 0, 0),
+        stamp: float = 0.0,
+        vehicle: pb.Pose3 | None = None,
+    ) -> Frame:
         """Lockstep: render one ping now (at `vehicle`, else `position`/`rpy`, else the last pose) and return it."""
         m = pb.Envelope()
         m.ping_request.sonar = sonar

@@ -42,12 +42,12 @@ class FanLayout:
 
     width: int
     height: int
-    apex: tuple          # (x, y) in pixels, continuous coordinates
+    apex: tuple  # (x, y) in pixels, continuous coordinates
     pixels_per_metre: float
-    az_min: float        # rad, port edge of the fan
-    az_max: float        # rad, starboard edge
-    r_min: float         # m, near edge
-    r_max: float         # m, far edge
+    az_min: float  # rad, port edge of the fan
+    az_max: float  # rad, starboard edge
+    r_min: float  # m, near edge
+    r_max: float  # m, far edge
     margin: int
 
     def pixel(self, range_m: float, azimuth: float) -> tuple:
@@ -138,8 +138,14 @@ def _degrees_label(img, deg: float, xy, scale):
     cv2.circle(img, (x + w + r + 1, y - h + r), r, TEXT_COLOUR, 1, cv2.LINE_AA)
 
 
-def fan_image(frame: Frame, size: int = 800, db_range: float = 50.0, rings: bool = True, labels: bool = True,
-              margin: int | None = None) -> np.ndarray:
+def fan_image(
+    frame: Frame,
+    size: int = 800,
+    db_range: float = 50.0,
+    rings: bool = True,
+    labels: bool = True,
+    margin: int | None = None,
+) -> np.ndarray:
     """The frame as a fan, BGR uint8 (height, width, 3); see the module's docstring for the geometry.
 
     `rings`: range rings and bearing lines; `labels`: their values (m, deg)
@@ -154,7 +160,7 @@ def fan_image(frame: Frame, size: int = 800, db_range: float = 50.0, rings: bool
     az = np.asarray(frame.azimuths, dtype=np.float64)
     rg = np.asarray(frame.ranges, dtype=np.float64)
 
-    cols = (np.arange(lay.width, dtype=np.float64) + 0.5 - lay.apex[0]) / k   # m to starboard
+    cols = (np.arange(lay.width, dtype=np.float64) + 0.5 - lay.apex[0]) / k  # m to starboard
     rows = (lay.apex[1] - np.arange(lay.height, dtype=np.float64) - 0.5) / k  # m forward
     east, north = np.meshgrid(cols, rows)
     r = np.hypot(east, north)
@@ -187,8 +193,18 @@ def fan_image(frame: Frame, size: int = 800, db_range: float = 50.0, rings: bool
         for rr in ring_ranges:
             centre_px = fix(lay.apex)
             axes = (int(round(rr * k * one)), int(round(rr * k * one)))
-            cv2.ellipse(img, centre_px, axes, 0, math.degrees(a0) - 90, math.degrees(a1) - 90, GRID_COLOUR, 1,
-                        cv2.LINE_AA, shift)
+            cv2.ellipse(
+                img,
+                centre_px,
+                axes,
+                0,
+                math.degrees(a0) - 90,
+                math.degrees(a1) - 90,
+                GRID_COLOUR,
+                1,
+                cv2.LINE_AA,
+                shift,
+            )
         span_deg = math.degrees(a1 - a0)
         bstep = math.radians(next((st for st in (1, 2, 5, 10, 15, 30, 45, 60, 90) if span_deg / st <= 6), 90))
         first = math.ceil((a0 - 1e-9) / bstep)
@@ -212,8 +228,13 @@ def fan_image(frame: Frame, size: int = 800, db_range: float = 50.0, rings: bool
                 else:
                     x, y = lay.pixel(rr, a1)
                     nx, ny = math.sin(a1 + math.pi / 2), -math.cos(a1 + math.pi / 2)
-                    _text(img, f"{_fmt(rr)} m", (x + nx * gap, y + ny * gap), font * 0.8,
-                          anchor=(0.5 - 0.5 * nx, 0.5 - 0.5 * ny))
+                    _text(
+                        img,
+                        f"{_fmt(rr)} m",
+                        (x + nx * gap, y + ny * gap),
+                        font * 0.8,
+                        anchor=(0.5 - 0.5 * nx, 0.5 - 0.5 * ny),
+                    )
             for b in bearings:
                 if not full and b not in (a0, a1) and (b - a0 < bstep / 3 or a1 - b < bstep / 3):
                     continue  # too close to an edge's label

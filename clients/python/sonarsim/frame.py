@@ -11,19 +11,19 @@ import numpy as np
 class Frame:
     """One ping. Angles in radians, ranges in metres (protocol/README.md)."""
 
-    data: np.ndarray            # (beams, bins) float32 echo energy (u8/u16 frames: as sent, see .codes)
-    azimuths: np.ndarray        # beam centres, positive to starboard
-    ranges: np.ndarray          # bin centres, nearest first
+    data: np.ndarray  # (beams, bins) float32 echo energy (u8/u16 frames: as sent, see .codes)
+    azimuths: np.ndarray  # beam centres, positive to starboard
+    ranges: np.ndarray  # bin centres, nearest first
     ping_number: int
-    stamp: float                # s, time of transmission
-    sound_speed: float          # m/s
-    beam_width: float           # horizontal width of each beam
-    aperture: float             # vertical (true-elevation) aperture
-    bin_length: float           # m
-    position: tuple             # sonar in the world (ENU), m
-    orientation_wxyz: tuple     # sonar (FLU) in the world
-    sonar: str = ""             # the sonar's name; "" in files from --once
-    frequency: float = 0.0      # Hz
+    stamp: float  # s, time of transmission
+    sound_speed: float  # m/s
+    beam_width: float  # horizontal width of each beam
+    aperture: float  # vertical (true-elevation) aperture
+    bin_length: float  # m
+    position: tuple  # sonar in the world (ENU), m
+    orientation_wxyz: tuple  # sonar (FLU) in the world
+    sonar: str = ""  # the sonar's name; "" in files from --once
+    frequency: float = 0.0  # Hz
     codes: np.ndarray | None = field(default=None, compare=False)  # u8/u16/f32_db samples as sent, else None
 
     @property

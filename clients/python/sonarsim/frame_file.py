@@ -54,15 +54,18 @@ def _read_samples(path: Path, shape: tuple[int, int]) -> np.ndarray:
     with open(path, "rb") as f:
         try:
             version = np.lib.format.read_magic(f)
-            read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                           else np.lib.format.read_array_header_2_0)
+            read_header = (
+                np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+            )
             stored, fortran_order, dtype = read_header(f)
         # numpy's header parsing; TypeError: a header dict whose keys it cannot sort (b'' and '')
         except (ValueError, EOFError, SyntaxError, TypeError, tokenize.TokenError) as e:
             raise ValueError(f"{path}: not a .npy file ({type(e).__name__}: {e})") from None
         if dtype != np.float32 or stored != shape or fortran_order:
-            raise ValueError(f"{path}: expected float32 {shape}, got {dtype} {stored}"
-                             f"{' in Fortran order' if fortran_order else ''}")
+            raise ValueError(
+                f"{path}: expected float32 {shape}, got {dtype} {stored}"
+                f"{' in Fortran order' if fortran_order else ''}"
+            )
         count = math.prod(shape)
         left = os.fstat(f.fileno()).st_size - f.tell()
         if left != count * 4:

@@ -47,7 +47,9 @@ class Recorder:
     def __init__(self, path: str | os.PathLike, server_info: pb.ServerInfo | pb.Envelope):
         if isinstance(server_info, pb.Envelope):
             if not server_info.HasField("server_info"):
-                raise TypeError("Recorder needs a ServerInfo, got an Envelope of " + str(server_info.WhichOneof("body")))
+                raise TypeError(
+                    "Recorder needs a ServerInfo, got an Envelope of " + str(server_info.WhichOneof("body"))
+                )
             envelope = server_info
         elif isinstance(server_info, pb.ServerInfo):
             envelope = pb.Envelope()
@@ -112,8 +114,12 @@ def iter_frames(path: str | os.PathLike) -> Iterator[tuple[int, bytes, pb.Envelo
                 return
             where = f"{path}: frame at byte {offset}"
             if len(header) < wire.HEADER.size:
-                warnings.warn(TruncatedRecordingWarning(
-                    f"{where}: the file ends {len(header)} bytes into a frame header; skipped"), stacklevel=2)
+                warnings.warn(
+                    TruncatedRecordingWarning(
+                        f"{where}: the file ends {len(header)} bytes into a frame header; skipped"
+                    ),
+                    stacklevel=2,
+                )
                 return
             try:
                 length = wire.check_header(header, wire.CLIENT_MAX_PAYLOAD)
@@ -121,10 +127,13 @@ def iter_frames(path: str | os.PathLike) -> Iterator[tuple[int, bytes, pb.Envelo
                 raise ValueError(f"{where}: {e}") from None
             rest = f.read(length + wire.TRAILER.size)
             if len(rest) < length + wire.TRAILER.size:
-                warnings.warn(TruncatedRecordingWarning(
-                    f"{where}: the file ends {wire.HEADER.size + len(rest)} bytes into a frame of "
-                    f"{wire.HEADER.size + length + wire.TRAILER.size} bytes (cut short while recording?); skipped"),
-                    stacklevel=2)
+                warnings.warn(
+                    TruncatedRecordingWarning(
+                        f"{where}: the file ends {wire.HEADER.size + len(rest)} bytes into a frame of "
+                        f"{wire.HEADER.size + length + wire.TRAILER.size} bytes (cut short while recording?); skipped"
+                    ),
+                    stacklevel=2,
+                )
                 return
             frame = header + rest
             try:
@@ -148,12 +157,13 @@ def iter_recording(path: str | os.PathLike) -> Iterator[tuple[int, bytes, pb.Env
     for offset, data, envelope in iter_frames(path):
         if first:
             if not envelope.HasField("server_info"):
-                raise ValueError(f"{path}: frame at byte 0 holds {envelope.WhichOneof('body')}, not the "
-                                 "ServerInfo a recording starts with")
+                raise ValueError(
+                    f"{path}: frame at byte 0 holds {envelope.WhichOneof('body')}, not the "
+                    "ServerInfo a recording starts with"
+                )
             first = False
         elif not envelope.HasField("sonar_frame"):
-            raise ValueError(f"{path}: frame at byte {offset} holds {envelope.WhichOneof('body')}, "
-                             "not a SonarFrame")
+            raise ValueError(f"{path}: frame at byte {offset} holds {envelope.WhichOneof('body')}, " "not a SonarFrame")
         yield offset, data, envelope
     if first:
         raise ValueError(f"{path}: empty recording (no ServerInfo)")

@@ -59,7 +59,7 @@ from sonarsim.recording import iter_recording
 
 PACES = ("recorded", "fast")
 MIN_RATE = 0.001  # Hz, the lowest nonzero Subscribe rate (protocol/README.md)
-LINGER_S = 2.0    # after a framing error: how long the client gets to close too (protocol/README.md)
+LINGER_S = 2.0  # after a framing error: how long the client gets to close too (protocol/README.md)
 CLOSE_JOIN_S = 5.0  # close(): how long to wait for the connections' threads to end
 
 
@@ -219,8 +219,9 @@ class _Connection:
             return names[0]
         if name in names:
             return name
-        self.error(request_id, pb.ERROR_CODE_UNKNOWN_SONAR,
-                   f"no sonar named '{name}' (this server has: {', '.join(names)})")
+        self.error(
+            request_id, pb.ERROR_CODE_UNKNOWN_SONAR, f"no sonar named '{name}' (this server has: {', '.join(names)})"
+        )
         return None
 
     def handle(self, m: pb.Envelope) -> None:
@@ -228,9 +229,12 @@ class _Connection:
         body = m.WhichOneof("body")
         if body == "hello":
             if m.hello.protocol_major != wire.VERSION:
-                self.error(rid, pb.ERROR_CODE_UNSUPPORTED_VERSION,
-                           f"protocol {m.hello.protocol_major}.x is not served; this server speaks "
-                           f"{wire.VERSION}.{wire.PROTOCOL_MINOR}")
+                self.error(
+                    rid,
+                    pb.ERROR_CODE_UNSUPPORTED_VERSION,
+                    f"protocol {m.hello.protocol_major}.x is not served; this server speaks "
+                    f"{wire.VERSION}.{wire.PROTOCOL_MINOR}",
+                )
                 self._linger()  # run() stops reading and closes
                 return
             e = pb.Envelope()
@@ -265,16 +269,18 @@ class _Connection:
                 self.error(rid, pb.ERROR_CODE_INVALID_CONFIG, f"mode: {s.mode} is not REALTIME (1) or FAST (2)")
                 return
             if not (s.rate == 0 or (math.isfinite(s.rate) and s.rate >= MIN_RATE)):
-                self.error(rid, pb.ERROR_CODE_INVALID_CONFIG,
-                           "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz")
+                self.error(
+                    rid, pb.ERROR_CODE_INVALID_CONFIG, "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz"
+                )
                 return
             sub = self._subscriptions.get(sonar)
             if sub is not None and not sub.stop.is_set():
                 sub.mode, sub.rate = s.mode, s.rate
                 return
             sub = _Subscription(sonar, s.mode, s.rate)
-            sub.thread = threading.Thread(target=self._stream, args=(sub,), daemon=True,
-                                          name=f"replay-stream-{self.id}-{sonar}")
+            sub.thread = threading.Thread(
+                target=self._stream, args=(sub,), daemon=True, name=f"replay-stream-{self.id}-{sonar}"
+            )
             self._subscriptions[sonar] = sub
             sub.thread.start()
             self._stream_threads = [t for t in self._stream_threads if t.is_alive()] + [sub.thread]
@@ -284,8 +290,11 @@ class _Connection:
                 self._subscriptions.pop(sonar).stop.set()
         elif body in ("set_config", "pose"):
             name = "SetConfig" if body == "set_config" else "Pose"
-            self.error(rid, pb.ERROR_CODE_NOT_SUPPORTED,
-                       f"{name} is not supported by a replay of the recording {self.replay.path}")
+            self.error(
+                rid,
+                pb.ERROR_CODE_NOT_SUPPORTED,
+                f"{name} is not supported by a replay of the recording {self.replay.path}",
+            )
         else:
             name = pb.Envelope.DESCRIPTOR.fields_by_name[body].message_type.name
             self.error(rid, pb.ERROR_CODE_NOT_SUPPORTED, f"{name} is sent by servers, not to them")
@@ -328,8 +337,9 @@ class _Connection:
 class ReplayServer:
     """Serves a recording over TCP like sonarsimd (see the module's docstring)."""
 
-    def __init__(self, path: str | os.PathLike, listen: str = "tcp://127.0.0.1:0", pace: str = "recorded",
-                 loop: bool = True):
+    def __init__(
+        self, path: str | os.PathLike, listen: str = "tcp://127.0.0.1:0", pace: str = "recorded", loop: bool = True
+    ):
         if pace not in PACES:
             raise ValueError(f"pace must be one of {PACES}, got {pace!r}")
         self.path = os.fspath(path)
@@ -349,8 +359,10 @@ class ReplayServer:
         self.sonars = [c.name for c in self.info.sonars]
         for name in self.frames:
             if name not in self.configs:
-                raise ValueError(f"{self.path}: frames of sonar '{name}', which the recorded ServerInfo does not "
-                                 f"list (it has: {', '.join(self.sonars) or 'none'})")
+                raise ValueError(
+                    f"{self.path}: frames of sonar '{name}', which the recorded ServerInfo does not "
+                    f"list (it has: {', '.join(self.sonars) or 'none'})"
+                )
         self._fd = os.open(self.path, os.O_RDONLY)
         self._fd_lock = threading.Lock()  # close() closes the fd only while no pread runs
         self._lock = threading.Lock()

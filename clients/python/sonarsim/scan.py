@@ -54,5 +54,6 @@ class Scan:
             self.lines = np.zeros((self.slots, frame.bins), dtype=np.float32)  # new ranges: a new scan
         self.lines[self.slot(float(frame.azimuths[0]))] = frame.data[0]
         self.last = frame
-        return dataclasses.replace(frame, data=self.lines.copy(), azimuths=self.azimuths.copy(),
-                                   beam_width=self.step, codes=None)
+        return dataclasses.replace(
+            frame, data=self.lines.copy(), azimuths=self.azimuths.copy(), beam_width=self.step, codes=None
+        )

@@ -41,8 +41,13 @@ from sonarsim.frame import Frame
 
 
 class Waterfall:
-    def __init__(self, config: pb.SonarConfig, resolution: float | None = None, seabed_z: float | None = None,
-                 keep: float | None = None):
+    def __init__(
+        self,
+        config: pb.SonarConfig,
+        resolution: float | None = None,
+        seabed_z: float | None = None,
+        keep: float | None = None,
+    ):
         """`resolution`: metres per row and per column (default: the config's bin length); `keep`: metres
         of the latest track to hold (default: all of it; a viewer that runs for hours wants a bound)."""
         if config.type != pb.SONAR_TYPE_SSS:
@@ -54,12 +59,13 @@ class Waterfall:
         self.seabed_z = seabed_z
         side = math.ceil(self.swath / self.resolution - 1e-9)
         self.across = (np.arange(2 * side, dtype=np.float64) - side + 0.5) * self.resolution
-        self.distance = 0.0           # m, along-track position of the latest ping
+        self.distance = 0.0  # m, along-track position of the latest ping
         self.last: Frame | None = None
         self._rows: collections.deque[np.ndarray] = collections.deque(
-            maxlen=None if keep is None else max(1, math.ceil(keep / self.resolution)))
-        self._first = 0               # rows dropped from the front, for `keep`
-        self._row = -1                # the latest ping's row
+            maxlen=None if keep is None else max(1, math.ceil(keep / self.resolution))
+        )
+        self._first = 0  # rows dropped from the front, for `keep`
+        self._row = -1  # the latest ping's row
         self._line: np.ndarray | None = None
 
     @property
@@ -125,8 +131,9 @@ class Waterfall:
         self.last = frame
 
 
-def waterfall_image(fall: Waterfall, size: int = 800, db_range: float = 50.0, labels: bool = True,
-                    length: float | None = None) -> np.ndarray:
+def waterfall_image(
+    fall: Waterfall, size: int = 800, db_range: float = 50.0, labels: bool = True, length: float | None = None
+) -> np.ndarray:
     """The latest `length` metres of the waterfall (default: as long as it is wide), BGR uint8:
     newest at the top, port on the left, dB below the peak over `db_range` through
     cv2.COLORMAP_INFERNO; `labels`: across-track metres and a header in a margin."""
@@ -136,7 +143,7 @@ def waterfall_image(fall: Waterfall, size: int = 800, db_range: float = 50.0, la
     rows = math.ceil((length if length is not None else 2 * fall.swath) / fall.resolution - 1e-9)
     data = np.zeros((rows, columns), dtype=np.float32)
     image = fall.latest(rows)
-    data[:image.shape[0]] = image
+    data[: image.shape[0]] = image
     grid = _db_grid(data, db_range)
     margin = max(30, size // 12) if labels else 0
     scale = (size - 2 * margin) / max(rows, columns)
@@ -146,7 +153,7 @@ def waterfall_image(fall: Waterfall, size: int = 800, db_range: float = 50.0, la
     if not labels:
         return body
     img = np.zeros((height + 2 * margin, width + 2 * margin, 3), dtype=np.uint8)
-    img[margin:margin + height, margin:margin + width] = body
+    img[margin : margin + height, margin : margin + width] = body
     font = max(0.35, min(1.0, size / 1600))
     step = _nice_step(fall.swath)
     per_metre = width / (columns * fall.resolution)
@@ -159,6 +166,11 @@ def waterfall_image(fall: Waterfall, size: int = 800, db_range: float = 50.0, la
     sonar = fall.last.sonar if fall.last is not None else ""
     ping = fall.last.ping_number if fall.last is not None else 0
     ground = "ground range" if fall.seabed_z is not None else "slant range"
-    _text(img, f"{sonar}  ping {ping}  {fall.distance:.1f} m along-track  {ground}, m  {db_range:g} dB", (6, 6),
-          font * 0.8, anchor=(0, 0))
+    _text(
+        img,
+        f"{sonar}  ping {ping}  {fall.distance:.1f} m along-track  {ground}, m  {db_range:g} dB",
+        (6, 6),
+        font * 0.8,
+        anchor=(0, 0),
+    )
     return img

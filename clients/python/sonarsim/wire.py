@@ -25,8 +25,12 @@ SERVER_MAX_PAYLOAD = 1 << 20
 CLIENT_MAX_PAYLOAD = 256 << 20
 
 # Errors after which a byte stream has lost its frame boundaries.
-_LOSES_SYNC = {pb.ERROR_CODE_BAD_MAGIC, pb.ERROR_CODE_UNSUPPORTED_VERSION, pb.ERROR_CODE_BAD_CRC,
-               pb.ERROR_CODE_FRAME_TOO_LONG}
+_LOSES_SYNC = {
+    pb.ERROR_CODE_BAD_MAGIC,
+    pb.ERROR_CODE_UNSUPPORTED_VERSION,
+    pb.ERROR_CODE_BAD_CRC,
+    pb.ERROR_CODE_FRAME_TOO_LONG,
+}
 
 
 class CodedError(Exception):
@@ -61,12 +65,15 @@ def check_header(header: bytes, max_payload: int) -> int:
     if magic != MAGIC:
         raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"bad magic {magic!r} (expected {MAGIC!r})")
     if version != VERSION:
-        raise ProtocolError(pb.ERROR_CODE_UNSUPPORTED_VERSION, f"framing version {version} (this side speaks {VERSION})")
+        raise ProtocolError(
+            pb.ERROR_CODE_UNSUPPORTED_VERSION, f"framing version {version} (this side speaks {VERSION})"
+        )
     if flags != 0:
         raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"flags byte {flags:#04x} (must be 0)")
     if length > max_payload:
-        raise ProtocolError(pb.ERROR_CODE_FRAME_TOO_LONG,
-                            f"frame length {length} exceeds the limit of {max_payload} bytes")
+        raise ProtocolError(
+            pb.ERROR_CODE_FRAME_TOO_LONG, f"frame length {length} exceeds the limit of {max_payload} bytes"
+        )
     return length
 
 
@@ -81,14 +88,18 @@ def _check_crc(frame: bytes | memoryview, length: int) -> None:
 def check_frame(frame: bytes, max_payload: int = CLIENT_MAX_PAYLOAD) -> bytes:
     """The payload of one complete frame, after checking header, length and CRC."""
     if len(frame) < HEADER.size + TRAILER.size:
-        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"frame of {len(frame)} bytes is shorter than the "
-                                                     f"{HEADER.size + TRAILER.size}-byte minimum")
-    length = check_header(frame[:HEADER.size], max_payload)
+        raise ProtocolError(
+            pb.ERROR_CODE_BAD_MAGIC,
+            f"frame of {len(frame)} bytes is shorter than the " f"{HEADER.size + TRAILER.size}-byte minimum",
+        )
+    length = check_header(frame[: HEADER.size], max_payload)
     if len(frame) != HEADER.size + length + TRAILER.size:
-        raise ProtocolError(pb.ERROR_CODE_BAD_MAGIC, f"frame of {len(frame)} bytes, but its header says "
-                                                     f"{HEADER.size + length + TRAILER.size}")
+        raise ProtocolError(
+            pb.ERROR_CODE_BAD_MAGIC,
+            f"frame of {len(frame)} bytes, but its header says " f"{HEADER.size + length + TRAILER.size}",
+        )
     _check_crc(frame, length)
-    return bytes(frame[HEADER.size:HEADER.size + length])
+    return bytes(frame[HEADER.size : HEADER.size + length])
 
 
 def parse_envelope(payload: bytes) -> pb.Envelope:
@@ -96,14 +107,17 @@ def parse_envelope(payload: bytes) -> pb.Envelope:
     try:
         message.ParseFromString(payload)
     except Exception as e:  # protobuf's DecodeError; its text says little
-        raise ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE,
-                            f"payload of {len(payload)} bytes is not a valid Envelope") from e
+        raise ProtocolError(
+            pb.ERROR_CODE_MALFORMED_MESSAGE, f"payload of {len(payload)} bytes is not a valid Envelope"
+        ) from e
     if message.WhichOneof("body") is None:
         unknown = unknown_fields.UnknownFieldSet(message)
         if len(unknown):
-            raise ProtocolError(pb.ERROR_CODE_UNKNOWN_MESSAGE,
-                                f"unknown message type (Envelope field {unknown[0].field_number}) "
-                                f"in protocol {VERSION}.{PROTOCOL_MINOR}")
+            raise ProtocolError(
+                pb.ERROR_CODE_UNKNOWN_MESSAGE,
+                f"unknown message type (Envelope field {unknown[0].field_number}) "
+                f"in protocol {VERSION}.{PROTOCOL_MINOR}",
+            )
         raise ProtocolError(pb.ERROR_CODE_MALFORMED_MESSAGE, "Envelope without a body")
     return message
 
@@ -123,14 +137,14 @@ class StreamDecoder(_Decoder):
     def next(self) -> bytes | None:
         if len(self._buffer) < HEADER.size:
             return None
-        length = check_header(bytes(self._buffer[:HEADER.size]), self.max_payload)
+        length = check_header(bytes(self._buffer[: HEADER.size]), self.max_payload)
         total = HEADER.size + length + TRAILER.size
         if len(self._buffer) < total:
             return None
         frame = memoryview(self._buffer)[:total]
         try:
             _check_crc(frame, length)
-            payload = bytes(frame[HEADER.size:HEADER.size + length])
+            payload = bytes(frame[HEADER.size : HEADER.size + length])
         finally:
             frame.release()
         del self._buffer[:total]
@@ -153,15 +167,14 @@ class SerialDecoder(_Decoder):
                 if len(self._buffer) > self._limit:
                     self._buffer.clear()
                     self._skipping = True
-                    raise ProtocolError(pb.ERROR_CODE_FRAME_TOO_LONG,
-                                        f"no frame delimiter within {self._limit} bytes")
+                    raise ProtocolError(pb.ERROR_CODE_FRAME_TOO_LONG, f"no frame delimiter within {self._limit} bytes")
                 return None
             if self._skipping:
-                del self._buffer[:end + 1]
+                del self._buffer[: end + 1]
                 self._skipping = False
                 continue
             encoded = bytes(self._buffer[:end])
-            del self._buffer[:end + 1]
+            del self._buffer[: end + 1]
             if not encoded:
                 continue  # idle delimiters
             try:

@@ -1,8 +1,8 @@
 #include "sonarsim_protocol/framing.hpp"
 
-#include <boost/crc.hpp>
-
 #include <cstring>
+
+#include <boost/crc.hpp>
 
 namespace sonarsim::protocol {
 
@@ -34,15 +34,15 @@ std::uint32_t checkHeader(std::string_view header, std::uint32_t maxPayload) {
         throw badMagic(header[0], header[1]);
     if (std::uint8_t(header[2]) != kFramingVersion)
         throw ProtocolError(v1::ERROR_CODE_UNSUPPORTED_VERSION,
-                            "framing version " + std::to_string(std::uint8_t(header[2])) +
-                                " (this side speaks " + std::to_string(kFramingVersion) + ")");
+                            "framing version " + std::to_string(std::uint8_t(header[2])) + " (this side speaks " +
+                                std::to_string(kFramingVersion) + ")");
     if (header[3] != 0)
         throw ProtocolError(v1::ERROR_CODE_BAD_MAGIC, "flags byte " + hexByte(header[3]) + " (must be 0)");
     const std::uint32_t length = getU32(header, 4);
     if (length > maxPayload)
         throw ProtocolError(v1::ERROR_CODE_FRAME_TOO_LONG, "frame length " + std::to_string(length) +
-                                                               " exceeds the limit of " +
-                                                               std::to_string(maxPayload) + " bytes");
+                                                               " exceeds the limit of " + std::to_string(maxPayload) +
+                                                               " bytes");
     return length;
 }
 
@@ -137,10 +137,10 @@ v1::Envelope parseEnvelope(std::string_view payload) {
     if (message.body_case() == v1::Envelope::BODY_NOT_SET) {
         const auto& unknown = message.GetReflection()->GetUnknownFields(message);
         if (unknown.field_count() > 0)
-            throw ProtocolError(v1::ERROR_CODE_UNKNOWN_MESSAGE,
-                                "unknown message type (Envelope field " + std::to_string(unknown.field(0).number()) +
-                                    ") in protocol " + std::to_string(kFramingVersion) + "." +
-                                    std::to_string(kProtocolMinor));
+            throw ProtocolError(v1::ERROR_CODE_UNKNOWN_MESSAGE, "unknown message type (Envelope field " +
+                                                                    std::to_string(unknown.field(0).number()) +
+                                                                    ") in protocol " + std::to_string(kFramingVersion) +
+                                                                    "." + std::to_string(kProtocolMinor));
         throw ProtocolError(v1::ERROR_CODE_MALFORMED_MESSAGE, "Envelope without a body");
     }
     return message;

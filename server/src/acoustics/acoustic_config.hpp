@@ -23,12 +23,12 @@ struct AcousticConfig {
     EchoLaw law = EchoLaw::Physical;  // law: physical | cerqueira2016
     bool absorption = true;  // absorption: Francois–Garrison at the carrier frequency (cerqueira2016: Ainslie–McColm)
     Water water;             // water: {temperature, salinity, depth, ph}
-    Tvg tvg = Tvg::Spreading20;  // tvg: off | 20log | 40log
-    bool beamPattern = false;    // beam_pattern: sinc² side lobes across beams
-    double sideLobeFloorDb = -40.0;  // side_lobe_floor_db: neighbours below this are left out
-    double pulseLength = 0.0;        // pulse_length: s; 0 = an impulse (no range blur)
-    bool speckle = false;            // speckle: Rayleigh, frozen in world cells
-    double speckleCell = 0.005;      // speckle_cell: m, the size of one scatterer's cell
+    Tvg tvg = Tvg::Spreading20;          // tvg: off | 20log | 40log
+    bool beamPattern = false;            // beam_pattern: sinc² side lobes across beams
+    double sideLobeFloorDb = -40.0;      // side_lobe_floor_db: neighbours below this are left out
+    double pulseLength = 0.0;            // pulse_length: s; 0 = an impulse (no range blur)
+    bool speckle = false;                // speckle: Rayleigh, frozen in world cells
+    double speckleCell = 0.005;          // speckle_cell: m, the size of one scatterer's cell
     std::optional<double> noiseFloorDb;  // noise_floor_db: mean noise energy per bin, dB re the source; unset = none
     double gainNoiseDb = 0.0;            // gain_noise_db: σ of a per-ping gain, dB; 0 = none
 };

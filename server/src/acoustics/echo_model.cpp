@@ -18,8 +18,8 @@ constexpr double kPi = 3.141592653589793;
 // share of a bin's energy that a pulse w bins long spreads within x bins of its start.
 double spreadShare(double x, double w) {
     x = std::clamp(x, 0.0, 1.0 + w);
-    const double i1 = x <= 1.0 ? x * x / 2.0 : x - 0.5;              // ∫ min(1, t)
-    const double i2 = x <= w ? 0.0 : (x - w) * (x - w) / 2.0;         // ∫ max(0, t − w)
+    const double i1 = x <= 1.0 ? x * x / 2.0 : x - 0.5;        // ∫ min(1, t)
+    const double i2 = x <= w ? 0.0 : (x - w) * (x - w) / 2.0;  // ∫ max(0, t − w)
     return (i1 - i2) / w;
 }
 
@@ -131,10 +131,11 @@ void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckl
         forBeams([&](int first, int end) { convolveBeams(in, data, beams, bins, beamLeak_, first, end); });
     }
     const bool speckled = config_.speckle && speckle;
-    const float gainNoise = config_.gainNoiseDb > 0.0
-                                ? static_cast<float>(dbToPowerRatio(
-                                      config_.gainNoiseDb * normalOf(mixKey(mixKey(geometry_.seed, 0x6761696Eull), ping))))
-                                : 1.0f;
+    const float gainNoise =
+        config_.gainNoiseDb > 0.0
+            ? static_cast<float>(
+                  dbToPowerRatio(config_.gainNoiseDb * normalOf(mixKey(mixKey(geometry_.seed, 0x6761696Eull), ping))))
+            : 1.0f;
     // Cell i's noise is the i-th draw of the splitmix64 stream seeded by the ping's key.
     const std::uint64_t key = mixKey(mixKey(geometry_.seed, 0x6E6F697365ull), ping);
     if (!speckled && noise_ <= 0.0 && combined_.empty() && gainNoise == 1.0f) return;
@@ -149,7 +150,8 @@ void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckl
                 // Noise enters at the receiver, before the TVG, which then lifts it with range.
                 for (int k = 0; k < bins; ++k) {
                     const std::uint64_t i = static_cast<std::uint64_t>(b) * bins + k;
-                    const double n = -std::log(uniformOf(key + i * kSplitmixGamma)) * noise_;  // exponential: Rayleigh amplitude
+                    const double n =
+                        -std::log(uniformOf(key + i * kSplitmixGamma)) * noise_;  // exponential: Rayleigh amplitude
                     d[k] = static_cast<float>((d[k] * propagation_[size_t(k)] + n) * gain_[size_t(k)]);
                 }
             } else if (!combined_.empty()) {

@@ -17,13 +17,13 @@ namespace sonarsim::acoustics {
 struct EchoGeometry {
     int beams = 1;
     int bins = 1;
-    double minRange = 0.0;    // m
-    double binLength = 1.0;   // m
-    double beamSpacing = 0.0; // rad between beam centres
-    double beamWidth = 0.0;   // rad, −3 dB width of each receive beam
-    double frequency = 0.0;   // Hz
+    double minRange = 0.0;     // m
+    double binLength = 1.0;    // m
+    double beamSpacing = 0.0;  // rad between beam centres
+    double beamWidth = 0.0;    // rad, −3 dB width of each receive beam
+    double frequency = 0.0;    // Hz
     double soundSpeed = 1500.0;
-    double gainDb = 0.0;      // user gain
+    double gainDb = 0.0;  // user gain
     std::uint64_t seed = 0;
 };
 
@@ -71,8 +71,8 @@ private:
     EchoGeometry geometry_;
     double alpha_ = 0.0;  // dB/m
     double twoK_ = 0.0;
-    std::vector<double> pulse_;     // size 1: off
-    std::vector<double> beamLeak_;  // size 1: off
+    std::vector<double> pulse_;       // size 1: off
+    std::vector<double> beamLeak_;    // size 1: off
     std::vector<float> propagation_;  // per bin: r⁻² · 10^(−2αr/10), relative to the binner's energy
     std::vector<float> gain_;         // per bin: TVG · user gain
     std::vector<float> combined_;     // propagation · gain; empty when all 1

@@ -31,9 +31,10 @@ inline SinCos sinCosTurns(double t) {
     // Taylor series in y = x², by Estrin's scheme: a short dependency chain,
     // where Horner's would keep the binner waiting on it.
     const double y = x * x, y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
-    const double s = x * (((1.0 - y * (1.0 / 6)) + y2 * (1.0 / 120 - y * (1.0 / 5040))) +
-                          y4 * ((1.0 / 362880 - y * (1.0 / 39916800)) + y2 * (1.0 / 6227020800 - y * (1.0 / 1307674368000))) +
-                          y8 * (1.0 / 355687428096000));
+    const double s =
+        x * (((1.0 - y * (1.0 / 6)) + y2 * (1.0 / 120 - y * (1.0 / 5040))) +
+             y4 * ((1.0 / 362880 - y * (1.0 / 39916800)) + y2 * (1.0 / 6227020800 - y * (1.0 / 1307674368000))) +
+             y8 * (1.0 / 355687428096000));
     const double c = ((1.0 - y * 0.5) + y2 * (1.0 / 24 - y * (1.0 / 720))) +
                      y4 * ((1.0 / 40320 - y * (1.0 / 3628800)) + y2 * (1.0 / 479001600 - y * (1.0 / 87178291200))) +
                      y8 * (1.0 / 20922789888000);

@@ -48,8 +48,10 @@ void validate(const Material& m) {
         s << m.name << "." << field << ": " << what << ", got " << got;
         throw std::invalid_argument(s.str());
     };
-    if (m.lambertMu && !(*m.lambertMu >= 0.0 && *m.lambertMu <= 1.0)) fail("lambert_mu", "must be within [0, 1]", *m.lambertMu);
-    if (m.density && !(*m.density > 0.0 && *m.density <= 25000.0)) fail("density", "must be within (0, 25000] kg/m³", *m.density);
+    if (m.lambertMu && !(*m.lambertMu >= 0.0 && *m.lambertMu <= 1.0))
+        fail("lambert_mu", "must be within [0, 1]", *m.lambertMu);
+    if (m.density && !(*m.density > 0.0 && *m.density <= 25000.0))
+        fail("density", "must be within (0, 25000] kg/m³", *m.density);
     if (m.soundSpeed && !(*m.soundSpeed > 0.0 && *m.soundSpeed <= 20000.0))
         fail("sound_speed", "must be within (0, 20000] m/s", *m.soundSpeed);
     if (m.density.has_value() != m.soundSpeed.has_value())
@@ -58,7 +60,8 @@ void validate(const Material& m) {
         throw std::invalid_argument(m.name + ": needs lambert_mu, or density and sound_speed");
     if (!(m.roughness >= 0.0 && m.roughness <= 1.0)) fail("roughness", "must be within [0, 1] rad", m.roughness);
     if (m.roughness > 0.0 && !m.density)
-        throw std::invalid_argument(m.name + ": roughness needs density and sound_speed (the facet term is R²-weighted)");
+        throw std::invalid_argument(m.name +
+                                    ": roughness needs density and sound_speed (the facet term is R²-weighted)");
 }
 
 SurfaceLaw::SurfaceLaw(const Material& m, double waterImpedance) : roughness_(m.roughness) {
@@ -71,9 +74,9 @@ SurfaceLaw::SurfaceLaw(double lambertMu) : mu_(lambertMu) {}
 
 const std::vector<Material>& builtinMaterials() {
     static const std::vector<Material> table{
-        {"sand", kMackenzieMu, 1900.0, 1650.0, 0.0},   {"silt", kMackenzieMu, 1700.0, 1575.0, 0.0},
-        {"mud", kMackenzieMu, 1500.0, 1500.0, 0.0},    {"gravel", kMackenzieMu, 2000.0, 1800.0, 0.0},
-        {"rock", std::nullopt, 2700.0, 5250.0, 0.0},   {"steel", std::nullopt, 7850.0, 5960.0, 0.0},
+        {"sand", kMackenzieMu, 1900.0, 1650.0, 0.0},     {"silt", kMackenzieMu, 1700.0, 1575.0, 0.0},
+        {"mud", kMackenzieMu, 1500.0, 1500.0, 0.0},      {"gravel", kMackenzieMu, 2000.0, 1800.0, 0.0},
+        {"rock", std::nullopt, 2700.0, 5250.0, 0.0},     {"steel", std::nullopt, 7850.0, 5960.0, 0.0},
         {"concrete", std::nullopt, 2400.0, 4000.0, 0.0},
     };
     return table;

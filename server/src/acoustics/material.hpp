@@ -44,7 +44,9 @@ public:
     double patchEnergy(double cosIncidence, double solidAngle) const {
         const double diffuse = mu_ * cosIncidence * solidAngle;  // σ dΩ / cos ψ with σ = μ cos²ψ
         if (roughness_ == 0.0) return diffuse;
-        return diffuse + (cosIncidence > 0.0 ? facetBackscatter(reflection_, roughness_, cosIncidence) * solidAngle / cosIncidence : 0.0);
+        return diffuse + (cosIncidence > 0.0
+                              ? facetBackscatter(reflection_, roughness_, cosIncidence) * solidAngle / cosIncidence
+                              : 0.0);
     }
     double lambertMu() const { return mu_; }
     double reflection() const { return reflection_; }

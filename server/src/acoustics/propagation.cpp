@@ -19,9 +19,12 @@ Tvg parseTvg(const std::string& text) {
 
 const char* tvgName(Tvg tvg) {
     switch (tvg) {
-        case Tvg::Off: return "off";
-        case Tvg::Spreading20: return "20log";
-        case Tvg::Spreading40: return "40log";
+        case Tvg::Off:
+            return "off";
+        case Tvg::Spreading20:
+            return "20log";
+        case Tvg::Spreading40:
+            return "40log";
     }
     return "?";
 }
@@ -30,9 +33,12 @@ double twoWayLossDb(double range, double alpha) { return 40.0 * log10Range(range
 
 double tvgDb(Tvg tvg, double range, double alpha) {
     switch (tvg) {
-        case Tvg::Off: return 0.0;
-        case Tvg::Spreading20: return 20.0 * log10Range(range) + 2.0 * alpha * range;
-        case Tvg::Spreading40: return 40.0 * log10Range(range) + 2.0 * alpha * range;
+        case Tvg::Off:
+            return 0.0;
+        case Tvg::Spreading20:
+            return 20.0 * log10Range(range) + 2.0 * alpha * range;
+        case Tvg::Spreading40:
+            return 40.0 * log10Range(range) + 2.0 * alpha * range;
     }
     return 0.0;
 }

@@ -1,10 +1,10 @@
 #include "daemon/cli.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <map>
 #include <optional>
+
+#include <CLI/CLI.hpp>
 
 #include "daemon/install_paths.hpp"
 #include "sonar/sss_config.hpp"
@@ -39,36 +39,45 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
 
     app.add_option("--config", config, "YAML config file (see scenes/demo_fls/sonar.yaml)");
     app.add_option("--scene", scene, "SDF world or model file; overrides the config's scene");
-    app.add_option("--listen", listen, std::string("serve the native protocol at tcp://HOST:PORT, "
-                                                   "serial:///dev/ttyX?baud=N or pty:///PATH (a new "
-                                                   "pseudo-terminal, its name linked at PATH); "
-                                                   "repeatable; default ") + kDefaultListen);
+    app.add_option("--listen", listen,
+                   std::string("serve the native protocol at tcp://HOST:PORT, "
+                               "serial:///dev/ttyX?baud=N or pty:///PATH (a new "
+                               "pseudo-terminal, its name linked at PATH); "
+                               "repeatable; default ") +
+                       kDefaultListen);
     app.add_flag("--allow-remote", allowRemote, "allow --listen addresses beyond the loopback");
-    app.add_option("--token-file", tokenFile, "file holding a shared token that clients must send in Hello "
-                                              "before configuring sonars or setting poses");
+    app.add_option("--token-file", tokenFile,
+                   "file holding a shared token that clients must send in Hello "
+                   "before configuring sonars or setting poses");
     app.add_flag("--once", once, "render one frame of the first sonar, write the --out files and exit");
-    app.add_option("--export-scene", exportScene, "write the scene's triangles (PREFIX.triangles.npy, float64 N x 3 x 3, ENU m), "
-                                                  "their vertex normals (PREFIX.normals.npy), surfaces (PREFIX.surfaces.npy and .json) and exit; "
-                                                  "for tools that check the renderer, such as tests/reference/");
-    app.add_option("--out", outputs, "output file: .npy (float32 beams x bins, plus PATH.json metadata) "
-                                     "or .png (fan image); repeatable");
-    app.add_option("--gl", gl, "GL context: auto, egl-device, egl-surfaceless or osmesa (the last "
-                               "only in sonarsimd-osmesa). auto tries a GPU device, then EGL "
-                               "surfaceless, then runs sonarsimd-osmesa");
+    app.add_option("--export-scene", exportScene,
+                   "write the scene's triangles (PREFIX.triangles.npy, float64 N x 3 x 3, ENU m), "
+                   "their vertex normals (PREFIX.normals.npy), surfaces (PREFIX.surfaces.npy and .json) and exit; "
+                   "for tools that check the renderer, such as tests/reference/");
+    app.add_option("--out", outputs,
+                   "output file: .npy (float32 beams x bins, plus PATH.json metadata) "
+                   "or .png (fan image); repeatable");
+    app.add_option("--gl", gl,
+                   "GL context: auto, egl-device, egl-surfaceless or osmesa (the last "
+                   "only in sonarsimd-osmesa). auto tries a GPU device, then EGL "
+                   "surfaceless, then runs sonarsimd-osmesa");
     app.add_option("--pose", pose, "vehicle pose in the world (ENU): X,Y,Z,ROLL,PITCH,YAW in m and deg");
-    app.add_option("--mount", mount, "first sonar's mount in the vehicle (FLU): X,Y,Z,ROLL,PITCH,YAW in m and deg; "
-                                     "positive pitch tilts it down");
+    app.add_option("--mount", mount,
+                   "first sonar's mount in the vehicle (FLU): X,Y,Z,ROLL,PITCH,YAW in m and deg; "
+                   "positive pitch tilts it down");
     app.add_option("--fov-deg", fov, "horizontal field of view, deg, 0.1..360");
     app.add_option("--aperture-deg", aperture, "vertical (true-elevation) aperture, deg, up to 120");
     app.add_option("--beams", beams, "number of beams, 1..2048");
-    app.add_option("--views", views, "number of views the field is rendered in (at most 120 degrees each); "
-                                     "default: at most 90 degrees each");
+    app.add_option("--views", views,
+                   "number of views the field is rendered in (at most 120 degrees each); "
+                   "default: at most 90 degrees each");
     app.add_option("--bins", bins, "number of range bins, 1..16384");
     app.add_option("--min-range", minRange, "start of the first bin, m");
     app.add_option("--max-range", maxRange, "end of the last bin, m");
     app.add_option("--sound-speed", soundSpeed, "sound speed, m/s, 1300..1800");
-    app.add_option("--render-size", renderSize, "render each view at WIDTHxHEIGHT pixels instead of the "
-                                                "automatic size");
+    app.add_option("--render-size", renderSize,
+                   "render each view at WIDTHxHEIGHT pixels instead of the "
+                   "automatic size");
     app.add_option("--resource-path", resourcePaths, "folder searched for model:// URIs; repeatable");
     app.add_option("--shader-dir", shaderDir, "folder holding gbuffer.vert and gbuffer.frag");
 
@@ -81,8 +90,10 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
 
     RunConfig c;
     c.shaderDir = defaultShaderDir();
-    if (config) loadConfigFile(*config, c);
-    else if (!scene) loadConfigFile(demoConfigPath(), c);
+    if (config)
+        loadConfigFile(*config, c);
+    else if (!scene)
+        loadConfigFile(demoConfigPath(), c);
     if (scene) c.scene = *scene;
     if (gl) {
         try {
@@ -109,7 +120,8 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
         first.fls = sonar::beamConfig(m, first.fls);
     } else if (first.sss) {
         // Two channels of one beam each; their widths and tilt are the config's.
-        if (fov) throw sonar::ConfigError("--fov-deg: sonars[0] is an sss; set its horizontal_beamwidth_deg in the config");
+        if (fov)
+            throw sonar::ConfigError("--fov-deg: sonars[0] is an sss; set its horizontal_beamwidth_deg in the config");
         if (beams) throw sonar::ConfigError("--beams: sonars[0] is an sss, which has two beams, port and starboard");
         if (views) throw sonar::ConfigError("--views: sonars[0] is an sss, which renders one view a channel");
         auto& m = *first.sss;
@@ -165,7 +177,8 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     }
     if (tokenFile) c.tokenFile = *tokenFile;
     if (!c.tokenFile.empty())
-        c.token = readTokenFile(c.tokenFile, tokenFile ? "--token-file" : (config ? *config : demoConfigPath().string()) + ": token_file");
+        c.token = readTokenFile(
+            c.tokenFile, tokenFile ? "--token-file" : (config ? *config : demoConfigPath().string()) + ": token_file");
     if (c.allowRemote && c.token.empty())
         std::cerr << "sonarsimd: warning: remote listening allowed without a token: anyone who reaches it may "
                      "configure the sonars and set the pose (see --token-file)\n";

@@ -27,8 +27,8 @@ struct StageTimings {
 
 class FlsPipeline {
 public:
-    FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
-                const std::filesystem::path& shaderDir, const sonar::FlsConfig& config);
+    FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene, const std::filesystem::path& shaderDir,
+                const sonar::FlsConfig& config);
 
     sonar::SonarFrame ping(const Pose& sonarPose, double timestamp, StageTimings* timings = nullptr,
                            sonar::BinningStats* stats = nullptr);

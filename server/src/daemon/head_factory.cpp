@@ -18,7 +18,8 @@ std::unique_ptr<heads::DeviceHead> makeHead(const HeadSpec& spec) {
                                                                  spec.dbMax);
         case HeadKind::Ping1D:
             return std::make_unique<heads::ping1d::Ping1DHead>(sonar::echoSounderBeam(), spec.dbMin, spec.dbMax);
-        case HeadKind::Oculus: return std::make_unique<heads::oculus::OculusHead>(heads::oculus::parseModel(spec.model));
+        case HeadKind::Oculus:
+            return std::make_unique<heads::oculus::OculusHead>(heads::oculus::parseModel(spec.model));
         case HeadKind::Nmea0183: {
             heads::nmea0183::DepthSounderSettings s;
             s.talker = spec.talker;

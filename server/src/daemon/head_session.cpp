@@ -9,14 +9,24 @@ namespace sonarsim::daemon {
 using Clock = std::chrono::steady_clock;
 
 namespace {
-Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+Clock::duration seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
 }  // namespace
 
 HeadSession::HeadSession(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel,
                          std::unique_ptr<heads::DeviceHead> head, HeadTiming timing, PingRequester requestPing,
                          asio::io_context& io)
-    : id_(id), channel_(std::move(channel)), head_(std::move(head)), timing_(timing),
-      requestPing_(std::move(requestPing)), io_(io), retry_(io), delay_(io), pace_(io), deadline_(io) {}
+    : id_(id),
+      channel_(std::move(channel)),
+      head_(std::move(head)),
+      timing_(timing),
+      requestPing_(std::move(requestPing)),
+      io_(io),
+      retry_(io),
+      delay_(io),
+      pace_(io),
+      deadline_(io) {}
 
 void HeadSession::start() {
     act(head_->start());
@@ -95,8 +105,10 @@ void HeadSession::act(heads::Reaction reaction) {
     if (!reaction.ping) return;
     // A line slower than the pings: the next ping waits until the line has
     // caught up, as a device's transmit buffer holds it back.
-    if (queue_.size() > kPingBacklog) deferred_ = reaction.ping;
-    else order(*reaction.ping);
+    if (queue_.size() > kPingBacklog)
+        deferred_ = reaction.ping;
+    else
+        order(*reaction.ping);
 }
 
 void HeadSession::order(const heads::PingOrder& order) {
@@ -110,7 +122,9 @@ void HeadSession::order(const heads::PingOrder& order) {
     const Clock::time_point at = earliest + seconds(timing_.turnTime * turn);
     pingAt_ = at;
     replyAt_ = at + seconds(timing_.echo ? 2.0 * order.fan.maxRange / order.fan.soundSpeed : 0.0);
-    const auto ask = [this, fan = order.fan, azimuth = order.azimuth, n = ++orders_] { requestPing_(id_, n, fan, azimuth); };
+    const auto ask = [this, fan = order.fan, azimuth = order.azimuth, n = ++orders_] {
+        requestPing_(id_, n, fan, azimuth);
+    };
     delay_.cancel();
     if (at <= now) return ask();
     auto self = shared_from_this();
@@ -138,9 +152,10 @@ void HeadSession::onFrame(const sonar::SonarFrame& frame, std::uint64_t order) {
     // One timer a reply, so that a reply still waiting for its echo is not
     // lost to the next one; they fire in order.
     auto timer = std::make_shared<asio::steady_timer>(io_, replyAt_);
-    timer->async_wait([self = shared_from_this(), timer, send, reaction = std::move(reaction)](const std::error_code& e) mutable {
-        if (!e) send(std::move(reaction));
-    });
+    timer->async_wait(
+        [self = shared_from_this(), timer, send, reaction = std::move(reaction)](const std::error_code& e) mutable {
+            if (!e) send(std::move(reaction));
+        });
 }
 
 void HeadSession::onRenderFailed(const std::string& why, std::uint64_t order) {

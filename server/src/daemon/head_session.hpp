@@ -20,9 +20,9 @@ namespace sonarsim::daemon {
 
 // How long a real head takes. All zero: as fast as it renders.
 struct HeadTiming {
-    double turnTime = 0.0;       // s a radian the head turns before a ping
-    bool echo = false;           // a reply waits for the echo: 2 · range / c after the ping
-    double lineRate = 0.0;       // bytes/s a line carries (10 bits a byte, 8N1); 0 = unpaced
+    double turnTime = 0.0;  // s a radian the head turns before a ping
+    bool echo = false;      // a reply waits for the echo: 2 · range / c after the ping
+    double lineRate = 0.0;  // bytes/s a line carries (10 bits a byte, 8N1); 0 = unpaced
 };
 
 class HeadSession : public std::enable_shared_from_this<HeadSession> {
@@ -66,22 +66,22 @@ private:
     HeadTiming timing_;
     PingRequester requestPing_;
     asio::io_context& io_;
-    double azimuth_ = 0.0;  // rad, where the head points now
-    std::optional<heads::PingOrder> lastOrder_;  // the ping the head waits for
-    std::optional<heads::PingOrder> deferred_;   // a ping waiting for the line to catch up
-    std::uint64_t orders_ = 0;  // pings ordered; the last is the one the head waits for
-    bool lineLost_ = false;  // the other end has closed the line
-    std::chrono::steady_clock::time_point pingAt_{};   // the last ping went out
-    std::chrono::steady_clock::time_point replyAt_{};  // the echo of the ping in flight is back
+    double azimuth_ = 0.0;                              // rad, where the head points now
+    std::optional<heads::PingOrder> lastOrder_;         // the ping the head waits for
+    std::optional<heads::PingOrder> deferred_;          // a ping waiting for the line to catch up
+    std::uint64_t orders_ = 0;                          // pings ordered; the last is the one the head waits for
+    bool lineLost_ = false;                             // the other end has closed the line
+    std::chrono::steady_clock::time_point pingAt_{};    // the last ping went out
+    std::chrono::steady_clock::time_point replyAt_{};   // the echo of the ping in flight is back
     std::chrono::steady_clock::time_point lineFree_{};  // the line has carried what was sent
     std::array<char, 4096> readBuffer_{};
     std::deque<std::string> queue_;  // whole messages; the front is being written while writing_
     bool writing_ = false;
     enum class State { Open, Stopping, Closed } state_ = State::Open;
-    bool dropping_ = false;  // replies are being dropped: said once, until the queue has room again
-    asio::steady_timer retry_;  // a line's pause after a read error
-    asio::steady_timer delay_;  // the head's delay or ping interval, and the motor, before a ping
-    asio::steady_timer pace_;   // the line's rate, between frames
+    bool dropping_ = false;        // replies are being dropped: said once, until the queue has room again
+    asio::steady_timer retry_;     // a line's pause after a read error
+    asio::steady_timer delay_;     // the head's delay or ping interval, and the motor, before a ping
+    asio::steady_timer pace_;      // the line's rate, between frames
     asio::steady_timer deadline_;  // for stop()'s close
 };
 

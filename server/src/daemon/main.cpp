@@ -1,9 +1,5 @@
 // sonarsimd: loads the scene, then serves its sonars over the native
 // protocol, or with --once renders one frame into files.
-#include <unistd.h>
-
-#include <osg/Notify>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +8,8 @@
 #include <vector>
 
 #include <asio.hpp>
+#include <osg/Notify>
+#include <unistd.h>
 
 #include "daemon/cli.hpp"
 #include "daemon/discovery_responder.hpp"
@@ -61,8 +59,8 @@ void writeOutputs(const sonar::SonarFrame& frame, const std::vector<fs::path>& o
 }
 
 void printContext(const gl::ContextInfo& info) {
-    std::cout << "GL backend: " << info.backend << "\nGL_VENDOR: " << info.vendor
-              << "\nGL_RENDERER: " << info.renderer << "\nGL_VERSION: " << info.version << "\n";
+    std::cout << "GL backend: " << info.backend << "\nGL_VENDOR: " << info.vendor << "\nGL_RENDERER: " << info.renderer
+              << "\nGL_VERSION: " << info.version << "\n";
 }
 
 // --once: one frame of the first sonar, into files.
@@ -86,9 +84,10 @@ int renderOnce(const daemon::RunConfig& config, const scene::Scene& world, char*
     if (stats.rejected > 0)
         std::cerr << "sonarsimd: warning: " << stats.rejected
                   << " pixel parts had non-finite G-buffer values and were left out\n";
-    std::printf("frame: %zu beams x %zu bins; render %.2f ms, readback %.2f ms, binning %.2f ms, "
-                "total %.2f ms (first frame, includes shader compilation)\n",
-                frame.beams(), frame.bins(), t.renderMs, t.readbackMs, t.binningMs, t.totalMs);
+    std::printf(
+        "frame: %zu beams x %zu bins; render %.2f ms, readback %.2f ms, binning %.2f ms, "
+        "total %.2f ms (first frame, includes shader compilation)\n",
+        frame.beams(), frame.bins(), t.renderMs, t.readbackMs, t.binningMs, t.totalMs);
     writeOutputs(frame, config.outputs);
     return 0;
 }
@@ -127,14 +126,15 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
             const io::Endpoint at = io::parseEndpoint(url);
             const bool paced = at.kind == io::Endpoint::Kind::Pty;  // a serial port paces itself
             listeners.push_back(io::listen(
-                io, at, [&server, h, paced](std::unique_ptr<io::ByteChannel> c) { server->acceptHead(std::move(c), h, paced); },
+                io, at,
+                [&server, h, paced](std::unique_ptr<io::ByteChannel> c) { server->acceptHead(std::move(c), h, paced); },
                 io::PtyHangups::Reported));
             std::cout << label << " on " << listeners.back()->address() << "\n";
         }
         if (head.kind == daemon::HeadKind::Oculus && !head.status.empty()) {
-            beacons.push_back(std::make_unique<daemon::StatusBeacon>(
-                io, io::openUdpSender(io, io::parseEndpoint(head.status)), daemon::oculusStatus(head),
-                std::chrono::seconds(1)));
+            beacons.push_back(
+                std::make_unique<daemon::StatusBeacon>(io, io::openUdpSender(io, io::parseEndpoint(head.status)),
+                                                       daemon::oculusStatus(head), std::chrono::seconds(1)));
             std::cout << label << " sends its status to " << head.status << " every second\n";
         }
         if (!head.sendTo.empty()) {
@@ -205,11 +205,12 @@ int run(int argc, char** argv) {
         return scene::ResourceResolver(paths);
     }();
     const scene::Scene world = scene::loadSdfWorld(config.scene, resolver, config.materials);
-    std::cout << "scene: " << config.scene.string() << " (" << world.visuals << " visuals, "
-              << world.triangles << " triangles)\n";
+    std::cout << "scene: " << config.scene.string() << " (" << world.visuals << " visuals, " << world.triangles
+              << " triangles)\n";
     if (config.exportScene) {
         output::exportTriangles(world, *config.exportScene);
-        std::cout << "wrote " << config.exportScene->string() << ".triangles.npy, .normals.npy, .surfaces.npy and .surfaces.json\n";
+        std::cout << "wrote " << config.exportScene->string()
+                  << ".triangles.npy, .normals.npy, .surfaces.npy and .surfaces.json\n";
         return 0;
     }
     return config.once ? renderOnce(config, world, argv) : serve(config, world, argv);

@@ -62,11 +62,12 @@ void RenderThread::requestPing(std::uint64_t session, std::uint64_t requestId, s
     wake_.notify_all();
 }
 
-void RenderThread::configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar,
-                             const SonarSpec& spec, bool restartScan) {
+void RenderThread::configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, const SonarSpec& spec,
+                             bool restartScan) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        jobs_.push_back(Job{Job::Kind::Configure, session, requestId, sonar, std::nullopt, 0.0, spec, 0.0, restartScan});
+        jobs_.push_back(
+            Job{Job::Kind::Configure, session, requestId, sonar, std::nullopt, 0.0, spec, 0.0, restartScan});
     }
     wake_.notify_all();
 }
@@ -232,7 +233,8 @@ void RenderThread::run(std::promise<void>& ready) {
     try {
         context_ = gl::createContext(config_.backend);
         contextInfo_ = context_->info();
-        for (auto& s : sonars_) s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
+        for (auto& s : sonars_)
+            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
     } catch (...) {
         sonars_.clear();
         heads_.clear();
@@ -288,9 +290,10 @@ void RenderThread::run(std::promise<void>& ready) {
         }
         Sonar& s = sonars_[*next];
         // A clock that fell behind restarts from now rather than bursting.
-        const auto period = s.demand.fast ? Clock::duration::zero()
-                                          : std::chrono::duration_cast<Clock::duration>(
-                                                std::chrono::duration<double>(1.0 / s.demand.rate));
+        const auto period =
+            s.demand.fast
+                ? Clock::duration::zero()
+                : std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / s.demand.rate));
         s.lastPing = (now - due > period) ? now : due;
         if (s.demand.fast) s.lastPing = now;
         const Pose vehicle = vehicle_;

@@ -31,15 +31,24 @@ namespace sonarsim::daemon {
 // What the render thread hands out, frame or reply. The frame bytes are the
 // whole native frame (TCP framing) of an Envelope, shared by every receiver.
 struct Delivery {
-    enum class Kind { StreamFrame, LockstepFrame, ConfigApplied, StreamFailed, PingFailed, ConfigFailed, HeadFrame, HeadFailed };
+    enum class Kind {
+        StreamFrame,
+        LockstepFrame,
+        ConfigApplied,
+        StreamFailed,
+        PingFailed,
+        ConfigFailed,
+        HeadFrame,
+        HeadFailed
+    };
     Kind kind = Kind::StreamFrame;
     std::size_t sonar = 0;
-    std::uint64_t session = 0;    // the requester; 0 for stream frames
+    std::uint64_t session = 0;  // the requester; 0 for stream frames
     std::uint64_t requestId = 0;
-    std::shared_ptr<const std::string> frame;  // Stream/LockstepFrame
+    std::shared_ptr<const std::string> frame;      // Stream/LockstepFrame
     std::shared_ptr<const sonar::SonarFrame> raw;  // HeadFrame: a device head encodes it itself
-    SonarSpec spec;                            // ConfigApplied: the config now in force
-    std::string error;                         // *Failed
+    SonarSpec spec;                                // ConfigApplied: the config now in force
+    std::string error;                             // *Failed
     StageTimings timings;
     double encodeMs = 0.0;
 };
@@ -64,8 +73,8 @@ public:
     void setVehicle(const Pose& vehicle, double stamp);
     void setDemand(std::size_t sonar, Demand demand);
     // Lockstep: render now, in order; `vehicle` unset means the last pose.
-    void requestPing(std::uint64_t session, std::uint64_t requestId, std::size_t sonar,
-                     std::optional<Pose> vehicle, double stamp);
+    void requestPing(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, std::optional<Pose> vehicle,
+                     double stamp);
     // Takes effect after the requests queued before it. An MSIS keeps its
     // head where it is unless `restartScan`: then its next ping is at sector_start.
     void configure(std::uint64_t session, std::uint64_t requestId, std::size_t sonar, const SonarSpec& spec,
@@ -83,8 +92,8 @@ private:
         std::size_t sonar;  // or the head, for HeadPing
         std::optional<Pose> vehicle;
         double stamp;
-        SonarSpec spec;        // Configure; HeadPing: its fls is the beam
-        double azimuth = 0.0;  // HeadPing: rad, + starboard
+        SonarSpec spec;            // Configure; HeadPing: its fls is the beam
+        double azimuth = 0.0;      // HeadPing: rad, + starboard
         bool restartScan = false;  // Configure
     };
     struct Sonar {

@@ -1,19 +1,19 @@
 #include "daemon/run_config.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
 #include "acoustics/decibels.hpp"
 #include "acoustics/sound_speed.hpp"
 #include "heads/nmea0183/nmea_sentences.hpp"
 #include "heads/oculus/oculus_model.hpp"
 #include "io/endpoint.hpp"
 #include "sonar/presets.hpp"
-
-#include <yaml-cpp/yaml.h>
-
-#include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <map>
-#include <sstream>
 
 namespace sonarsim::daemon {
 
@@ -31,8 +31,8 @@ T scalar(const YAML::Node& node, const std::string& key) {
     try {
         return node.as<T>();
     } catch (const YAML::Exception&) {
-        throw ConfigError(key + ": expected a " + (std::is_integral_v<T> ? "whole number" : "number") +
-                          ", got '" + YAML::Dump(node) + "'");
+        throw ConfigError(key + ": expected a " + (std::is_integral_v<T> ? "whole number" : "number") + ", got '" +
+                          YAML::Dump(node) + "'");
     }
 }
 
@@ -61,23 +61,30 @@ Pose yamlPose(const YAML::Node& node, const std::string& key) {
 }
 
 // The keys `node` gives, into `a`; the others keep their value (a preset's, or the default).
-void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::AcousticConfig& a, bool& soundSpeedFromWater) {
+void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::AcousticConfig& a,
+                   bool& soundSpeedFromWater) {
     if (!node.IsMap()) throw ConfigError(at + ": expected a map of acoustic terms");
     for (const auto& kv : node) {
         const auto key = kv.first.as<std::string>();
         const YAML::Node& v = kv.second;
         const std::string field = at + "." + key;
-        if (key == "absorption") a.absorption = scalar<bool>(v, field);
+        if (key == "absorption")
+            a.absorption = scalar<bool>(v, field);
         else if (key == "water") {
             if (!v.IsMap()) throw ConfigError(field + ": expected {temperature, salinity, depth, ph}");
             for (const auto& w : v) {
                 const auto k = w.first.as<std::string>();
                 const std::string f = field + "." + k;
-                if (k == "temperature") a.water.temperature = scalar<double>(w.second, f);
-                else if (k == "salinity") a.water.salinity = scalar<double>(w.second, f);
-                else if (k == "depth") a.water.depth = scalar<double>(w.second, f);
-                else if (k == "ph") a.water.pH = scalar<double>(w.second, f);
-                else throw ConfigError(f + ": unknown key (expected temperature, salinity, depth, ph)");
+                if (k == "temperature")
+                    a.water.temperature = scalar<double>(w.second, f);
+                else if (k == "salinity")
+                    a.water.salinity = scalar<double>(w.second, f);
+                else if (k == "depth")
+                    a.water.depth = scalar<double>(w.second, f);
+                else if (k == "ph")
+                    a.water.pH = scalar<double>(w.second, f);
+                else
+                    throw ConfigError(f + ": unknown key (expected temperature, salinity, depth, ph)");
             }
             soundSpeedFromWater = true;
         } else if (key == "tvg") {
@@ -92,17 +99,25 @@ void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::Aco
             } catch (const std::invalid_argument& e) {
                 throw ConfigError(field + ": " + e.what());
             }
-        } else if (key == "beam_pattern") a.beamPattern = scalar<bool>(v, field);
-        else if (key == "side_lobe_floor_db") a.sideLobeFloorDb = scalar<double>(v, field);
-        else if (key == "pulse_length") a.pulseLength = scalar<double>(v, field);
-        else if (key == "speckle") a.speckle = scalar<bool>(v, field);
-        else if (key == "speckle_cell") a.speckleCell = scalar<double>(v, field);
-        else if (key == "noise_floor_db") a.noiseFloorDb = scalar<double>(v, field);
-        else if (key == "gain_noise_db") a.gainNoiseDb = scalar<double>(v, field);
+        } else if (key == "beam_pattern")
+            a.beamPattern = scalar<bool>(v, field);
+        else if (key == "side_lobe_floor_db")
+            a.sideLobeFloorDb = scalar<double>(v, field);
+        else if (key == "pulse_length")
+            a.pulseLength = scalar<double>(v, field);
+        else if (key == "speckle")
+            a.speckle = scalar<bool>(v, field);
+        else if (key == "speckle_cell")
+            a.speckleCell = scalar<double>(v, field);
+        else if (key == "noise_floor_db")
+            a.noiseFloorDb = scalar<double>(v, field);
+        else if (key == "gain_noise_db")
+            a.gainNoiseDb = scalar<double>(v, field);
         else
-            throw ConfigError(field + ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
-                                      "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
-                                      "gain_noise_db)");
+            throw ConfigError(field +
+                              ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
+                              "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
+                              "gain_noise_db)");
     }
 }
 
@@ -115,16 +130,24 @@ void readMaterials(const YAML::Node& node, std::vector<acoustics::Material>& mat
         const std::string at = "materials." + name;
         if (!kv.second.IsMap()) throw ConfigError(at + ": expected {lambert_mu, density, sound_speed, roughness}");
         auto it = std::find_if(materials.begin(), materials.end(), [&](const auto& m) { return m.name == name; });
-        acoustics::Material& m = it != materials.end() ? *it : materials.emplace_back(acoustics::Material{name, {}, {}, {}, 0.0});
+        acoustics::Material& m =
+            it != materials.end() ? *it : materials.emplace_back(acoustics::Material{name, {}, {}, {}, 0.0});
         for (const auto& f : kv.second) {
             const std::string key = f.first.as<std::string>();
             const std::string field = at + "." + key;
-            if (key == "lambert_mu") m.lambertMu = scalar<double>(f.second, field);
-            else if (key == "lambert_mu_db") m.lambertMu = acoustics::dbToPowerRatio(scalar<double>(f.second, field));
-            else if (key == "density") m.density = scalar<double>(f.second, field);
-            else if (key == "sound_speed") m.soundSpeed = scalar<double>(f.second, field);
-            else if (key == "roughness") m.roughness = scalar<double>(f.second, field);
-            else throw ConfigError(field + ": unknown key (expected lambert_mu, lambert_mu_db, density, sound_speed, roughness)");
+            if (key == "lambert_mu")
+                m.lambertMu = scalar<double>(f.second, field);
+            else if (key == "lambert_mu_db")
+                m.lambertMu = acoustics::dbToPowerRatio(scalar<double>(f.second, field));
+            else if (key == "density")
+                m.density = scalar<double>(f.second, field);
+            else if (key == "sound_speed")
+                m.soundSpeed = scalar<double>(f.second, field);
+            else if (key == "roughness")
+                m.roughness = scalar<double>(f.second, field);
+            else
+                throw ConfigError(
+                    field + ": unknown key (expected lambert_mu, lambert_mu_db, density, sound_speed, roughness)");
         }
         try {
             acoustics::validate(m);
@@ -147,11 +170,15 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
     SonarSpec spec;
     if (const YAML::Node type = node["type"]) {
         const std::string t = text(type, at + ".type");
-        if (t == "msis") spec.msis = sonar::MsisConfig{};
-        else if (t == "sss") spec.sss = sonar::SssConfig{};
-        else if (t != "fls") throw ConfigError(at + ".type: expected fls, msis or sss, got '" + t + "'");
+        if (t == "msis")
+            spec.msis = sonar::MsisConfig{};
+        else if (t == "sss")
+            spec.sss = sonar::SssConfig{};
+        else if (t != "fls")
+            throw ConfigError(at + ".type: expected fls, msis or sss, got '" + t + "'");
     }
-    if (const YAML::Node preset = node["preset"]) sonar::applyPreset(text(preset, at + ".preset"), spec, at + ".preset");
+    if (const YAML::Node preset = node["preset"])
+        sonar::applyPreset(text(preset, at + ".preset"), spec, at + ".preset");
     auto& s = spec.fls;
     sonar::MsisConfig* m = spec.msis ? &*spec.msis : nullptr;
     if (m) s = sonar::beamConfig(*m, s);
@@ -167,51 +194,81 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
         const bool flsOnly = key == "fov_deg" || key == "beams" || key == "views";
         const bool msisOnly = key == "step_deg" || key == "sector_start_deg" || key == "sector_stop_deg" ||
                               key == "mode" || key == "motor_step_time";
-        const bool sssOnly =
-            key == "horizontal_beamwidth_deg" || key == "vertical_beamwidth_deg" || key == "tilt_deg";
+        const bool sssOnly = key == "horizontal_beamwidth_deg" || key == "vertical_beamwidth_deg" || key == "tilt_deg";
         const bool notSss = key == "aperture_deg" || key == "beam_width_deg";
         if ((flsOnly && (m || ss)) || (msisOnly && !m) || (sssOnly && !ss) || (notSss && ss))
             throw ConfigError(field + ": not a key of an " + kind + " sonar (its own keys: " +
-                              (m ? kMsisKeys : ss ? kSssKeys : kFlsKeys) + ")");
+                              (m    ? kMsisKeys
+                               : ss ? kSssKeys
+                                    : kFlsKeys) +
+                              ")");
         // Keys every kind has; an MSIS keeps its geometry in `m`, an SSS in `ss`.
         double* common = nullptr;
-        if (key == "min_range") common = m ? &m->minRange : ss ? &ss->minRange : &s.minRange;
-        else if (key == "max_range") common = m ? &m->maxRange : ss ? &ss->maxRange : &s.maxRange;
-        else if (key == "sound_speed") common = m ? &m->soundSpeed : ss ? &ss->soundSpeed : &s.soundSpeed;
-        else if (key == "frequency") common = m ? &m->frequency : ss ? &ss->frequency : &s.frequency;
-        else if (key == "max_ping_rate") common = m ? &m->maxPingRate : ss ? &ss->maxPingRate : &s.maxPingRate;
+        if (key == "min_range")
+            common = m ? &m->minRange : ss ? &ss->minRange : &s.minRange;
+        else if (key == "max_range")
+            common = m ? &m->maxRange : ss ? &ss->maxRange : &s.maxRange;
+        else if (key == "sound_speed")
+            common = m ? &m->soundSpeed : ss ? &ss->soundSpeed : &s.soundSpeed;
+        else if (key == "frequency")
+            common = m ? &m->frequency : ss ? &ss->frequency : &s.frequency;
+        else if (key == "max_ping_rate")
+            common = m ? &m->maxPingRate : ss ? &ss->maxPingRate : &s.maxPingRate;
         if (common) {
             *common = scalar<double>(v, field);
             soundSpeedGiven = soundSpeedGiven || key == "sound_speed";
             continue;
         }
-        if (key == "name") spec.name = text(v, field);
-        else if (key == "acoustics") readAcoustics(v, field, s.acoustics, soundSpeedFromWater);
-        else if (key == "type" || key == "preset") continue;
-        else if (key == "mount") spec.mount = yamlPose(v, field);
-        else if (key == "aperture_deg") (m ? m->apertureVertical : s.apertureVertical) = deg2rad(scalar<double>(v, field));
-        else if (key == "bins") (m ? m->bins : ss ? ss->bins : s.bins) = scalar<int>(v, field);
-        else if (key == "fov_deg") s.fovHorizontal = deg2rad(scalar<double>(v, field));
-        else if (key == "beams") s.beams = scalar<int>(v, field);
+        if (key == "name")
+            spec.name = text(v, field);
+        else if (key == "acoustics")
+            readAcoustics(v, field, s.acoustics, soundSpeedFromWater);
+        else if (key == "type" || key == "preset")
+            continue;
+        else if (key == "mount")
+            spec.mount = yamlPose(v, field);
+        else if (key == "aperture_deg")
+            (m ? m->apertureVertical : s.apertureVertical) = deg2rad(scalar<double>(v, field));
+        else if (key == "bins")
+            (m ? m->bins : ss ? ss->bins : s.bins) = scalar<int>(v, field);
+        else if (key == "fov_deg")
+            s.fovHorizontal = deg2rad(scalar<double>(v, field));
+        else if (key == "beams")
+            s.beams = scalar<int>(v, field);
         else if (key == "beam_width_deg") {
             const double width = deg2rad(scalar<double>(v, field));
-            if (m) m->beamWidth = width;
-            else s.receiveBeamWidth = width;
-        }
-        else if (key == "step_deg") m->step = deg2rad(scalar<double>(v, field));
-        else if (key == "sector_start_deg") m->sectorStart = deg2rad(scalar<double>(v, field));
-        else if (key == "sector_stop_deg") m->sectorStop = deg2rad(scalar<double>(v, field));
-        else if (key == "mode") m->mode = sonar::parseScanMode(text(v, field), field);
-        else if (key == "motor_step_time") m->motorStepTime = scalar<double>(v, field);
-        else if (key == "horizontal_beamwidth_deg") ss->horizontalBeamwidth = deg2rad(scalar<double>(v, field));
-        else if (key == "vertical_beamwidth_deg") ss->verticalBeamwidth = deg2rad(scalar<double>(v, field));
-        else if (key == "tilt_deg") ss->tilt = deg2rad(scalar<double>(v, field));
-        else if (key == "gain_db") s.gainDb = scalar<double>(v, field);
-        else if (key == "seed") s.seed = scalar<std::uint64_t>(v, field);
-        else if (key == "dtype") s.sampleType = sonar::parseSampleType(text(v, field), field);
-        else if (key == "db_min") s.dbMin = scalar<double>(v, field);
-        else if (key == "db_max") s.dbMax = scalar<double>(v, field);
-        else if (key == "views") s.views = scalar<int>(v, field);
+            if (m)
+                m->beamWidth = width;
+            else
+                s.receiveBeamWidth = width;
+        } else if (key == "step_deg")
+            m->step = deg2rad(scalar<double>(v, field));
+        else if (key == "sector_start_deg")
+            m->sectorStart = deg2rad(scalar<double>(v, field));
+        else if (key == "sector_stop_deg")
+            m->sectorStop = deg2rad(scalar<double>(v, field));
+        else if (key == "mode")
+            m->mode = sonar::parseScanMode(text(v, field), field);
+        else if (key == "motor_step_time")
+            m->motorStepTime = scalar<double>(v, field);
+        else if (key == "horizontal_beamwidth_deg")
+            ss->horizontalBeamwidth = deg2rad(scalar<double>(v, field));
+        else if (key == "vertical_beamwidth_deg")
+            ss->verticalBeamwidth = deg2rad(scalar<double>(v, field));
+        else if (key == "tilt_deg")
+            ss->tilt = deg2rad(scalar<double>(v, field));
+        else if (key == "gain_db")
+            s.gainDb = scalar<double>(v, field);
+        else if (key == "seed")
+            s.seed = scalar<std::uint64_t>(v, field);
+        else if (key == "dtype")
+            s.sampleType = sonar::parseSampleType(text(v, field), field);
+        else if (key == "db_min")
+            s.dbMin = scalar<double>(v, field);
+        else if (key == "db_max")
+            s.dbMax = scalar<double>(v, field);
+        else if (key == "views")
+            s.views = scalar<int>(v, field);
         else if (key == "render_size") {
             if (!v.IsSequence() || v.size() != 2) throw ConfigError(field + ": expected [width, height]");
             s.renderSize = sonar::RenderSize{scalar<int>(v[0], field), scalar<int>(v[1], field)};
@@ -219,8 +276,7 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
             throw ConfigError(field + ": unknown key");
     }
     if (soundSpeedFromWater && !soundSpeedGiven)
-        (m ? m->soundSpeed : ss ? ss->soundSpeed : s.soundSpeed) =
-            acoustics::mackenzieSoundSpeed(s.acoustics.water);
+        (m ? m->soundSpeed : ss ? ss->soundSpeed : s.soundSpeed) = acoustics::mackenzieSoundSpeed(s.acoustics.water);
     if (m) s = sonar::beamConfig(*m, s);
     if (ss) s = sonar::channelConfig(*ss, s);
     return spec;
@@ -239,32 +295,48 @@ HeadSpec readHead(const YAML::Node& node, const std::string& at) {
         const auto key = kv.first.as<std::string>();
         const YAML::Node& v = kv.second;
         const std::string field = at + "." + key;
-        if (key == "name") head.name = text(v, field);
-        else if (key == "type") head.kind = parseHeadType(text(v, field), field);
-        else if (key == "mount") head.mount = yamlPose(v, field);
+        if (key == "name")
+            head.name = text(v, field);
+        else if (key == "type")
+            head.kind = parseHeadType(text(v, field), field);
+        else if (key == "mount")
+            head.mount = yamlPose(v, field);
         else if (key == "listen") {
             if (v.IsSequence())
                 for (const auto& url : v) head.listen.push_back(text(url, field));
             else
                 head.listen.push_back(text(v, field));
-        } else if (key == "discovery") head.discovery = text(v, field);
+        } else if (key == "discovery")
+            head.discovery = text(v, field);
         else if (key == "timing") {
             const std::string t = text(v, field);
-            if (t != "realistic" && t != "fast") throw ConfigError(field + ": expected realistic or fast, got '" + t + "'");
+            if (t != "realistic" && t != "fast")
+                throw ConfigError(field + ": expected realistic or fast, got '" + t + "'");
             head.realisticTiming = t == "realistic";
-        } else if (key == "baud") head.baud = scalar<unsigned>(v, field);
-        else if (key == "db_min") head.dbMin = scalar<double>(v, field);
-        else if (key == "db_max") head.dbMax = scalar<double>(v, field);
-        else if (key == "model") head.model = text(v, field);
-        else if (key == "status") head.status = text(v, field);
-        else if (key == "send_to") head.sendTo = text(v, field);
-        else if (key == "talker") head.talker = text(v, field);
-        else if (key == "offset") head.offset = scalar<double>(v, field);
-        else if (key == "rate") head.rate = scalar<double>(v, field);
-        else if (key == "max_range") head.maxRange = scalar<double>(v, field);
+        } else if (key == "baud")
+            head.baud = scalar<unsigned>(v, field);
+        else if (key == "db_min")
+            head.dbMin = scalar<double>(v, field);
+        else if (key == "db_max")
+            head.dbMax = scalar<double>(v, field);
+        else if (key == "model")
+            head.model = text(v, field);
+        else if (key == "status")
+            head.status = text(v, field);
+        else if (key == "send_to")
+            head.sendTo = text(v, field);
+        else if (key == "talker")
+            head.talker = text(v, field);
+        else if (key == "offset")
+            head.offset = scalar<double>(v, field);
+        else if (key == "rate")
+            head.rate = scalar<double>(v, field);
+        else if (key == "max_range")
+            head.maxRange = scalar<double>(v, field);
         else
-            throw ConfigError(field + ": unknown key (expected name, type, mount, listen, discovery, timing, baud, "
-                                      "db_min, db_max, model, status, send_to, talker, offset, rate, max_range)");
+            throw ConfigError(field +
+                              ": unknown key (expected name, type, mount, listen, discovery, timing, baud, "
+                              "db_min, db_max, model, status, send_to, talker, offset, rate, max_range)");
     }
     // A key of another type's is a mistake worth naming, not a no-op.
     const std::map<std::string, std::vector<HeadKind>> only = {
@@ -294,7 +366,8 @@ HeadSpec readHead(const YAML::Node& node, const std::string& at) {
 void checkReach(const io::Endpoint& endpoint, const std::string& url, bool allowRemote, const std::string& field) {
     const bool network = endpoint.kind == io::Endpoint::Kind::Tcp || endpoint.kind == io::Endpoint::Kind::Udp;
     if (network && !io::isLoopback(endpoint.host) && !allowRemote)
-        throw ConfigError(field + ": " + url + " is reachable beyond this machine; pass --allow-remote "
+        throw ConfigError(field + ": " + url +
+                          " is reachable beyond this machine; pass --allow-remote "
                           "(or allow_remote: true) to serve it");
 }
 
@@ -318,12 +391,14 @@ void validateHead(const HeadSpec& h, const std::string& at, bool allowRemote) {
         if (h.kind == HeadKind::Oculus && !tcp)
             throw ConfigError(at + ".listen: " + url + ": an Oculus is served on tcp://");
         if ((h.kind == HeadKind::Ping360 || h.kind == HeadKind::Ping1D) && tcp)
-            throw ConfigError(at + ".listen: " + url + ": a " + headLabel(h.kind) + " is served on udp://, serial:// or pty://");
+            throw ConfigError(at + ".listen: " + url + ": a " + headLabel(h.kind) +
+                              " is served on udp://, serial:// or pty://");
         checkReach(endpoint, url, allowRemote, at + ".listen");
     }
     // Each of these is a UDP address the daemon sends to or answers on.
     for (const auto& [key, url] : {std::pair<const char*, const std::string&>{"discovery", h.discovery},
-                                   {"status", h.status}, {"send_to", h.sendTo}}) {
+                                   {"status", h.status},
+                                   {"send_to", h.sendTo}}) {
         if (url.empty() || (std::string(key) == "status" && h.kind != HeadKind::Oculus)) continue;
         const io::Endpoint endpoint = endpointAt(url, at + "." + key);
         if (endpoint.kind != Kind::Udp) throw ConfigError(at + "." + key + ": " + url + ": expected a udp:// address");
@@ -355,20 +430,28 @@ void validateHead(const HeadSpec& h, const std::string& at, bool allowRemote) {
 
 const char* headTypeName(HeadKind kind) {
     switch (kind) {
-        case HeadKind::Ping360: return "ping360";
-        case HeadKind::Ping1D: return "ping1d";
-        case HeadKind::Oculus: return "oculus";
-        case HeadKind::Nmea0183: return "nmea0183";
+        case HeadKind::Ping360:
+            return "ping360";
+        case HeadKind::Ping1D:
+            return "ping1d";
+        case HeadKind::Oculus:
+            return "oculus";
+        case HeadKind::Nmea0183:
+            return "nmea0183";
     }
     return "?";
 }
 
 const char* headLabel(HeadKind kind) {
     switch (kind) {
-        case HeadKind::Ping360: return "Ping360";
-        case HeadKind::Ping1D: return "Ping1D";
-        case HeadKind::Oculus: return "Oculus";
-        case HeadKind::Nmea0183: return "NMEA 0183 depth sounder";
+        case HeadKind::Ping360:
+            return "Ping360";
+        case HeadKind::Ping1D:
+            return "Ping1D";
+        case HeadKind::Oculus:
+            return "Oculus";
+        case HeadKind::Nmea0183:
+            return "NMEA 0183 depth sounder";
     }
     return "?";
 }
@@ -388,7 +471,8 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
         for (const auto& kv : root) {
             const auto key = kv.first.as<std::string>();
             const YAML::Node& v = kv.second;
-            if (key == "scene") c.scene = base / text(v, "scene");
+            if (key == "scene")
+                c.scene = base / text(v, "scene");
             else if (key == "resource_path") {
                 // One folder or a list of them.
                 if (v.IsSequence())
@@ -401,9 +485,11 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                 } catch (const std::invalid_argument& e) {
                     throw ConfigError(std::string("gl: ") + e.what());
                 }
-            } else if (key == "vehicle_pose") c.vehiclePose = yamlPose(v, "vehicle_pose");
+            } else if (key == "vehicle_pose")
+                c.vehiclePose = yamlPose(v, "vehicle_pose");
             else if (key == "sonars") {
-                if (!v.IsSequence() || v.size() == 0) throw ConfigError("sonars: expected a list of one or more sonars");
+                if (!v.IsSequence() || v.size() == 0)
+                    throw ConfigError("sonars: expected a list of one or more sonars");
                 c.sonars.clear();
                 for (std::size_t i = 0; i < v.size(); ++i)
                     c.sonars.push_back(readSonar(v[i], "sonars[" + std::to_string(i) + "]"));
@@ -417,13 +503,18 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                 if (!v.IsSequence()) throw ConfigError("heads: expected a list of device heads");
                 for (std::size_t i = 0; i < v.size(); ++i)
                     c.heads.push_back(readHead(v[i], "heads[" + std::to_string(i) + "]"));
-            } else if (key == "materials") readMaterials(v, c.materials);
-            else if (key == "allow_remote") c.allowRemote = scalar<bool>(v, "allow_remote");
-            else if (key == "client_queue") c.clientQueue = scalar<int>(v, "client_queue");
-            else if (key == "token_file") c.tokenFile = base / text(v, "token_file");
+            } else if (key == "materials")
+                readMaterials(v, c.materials);
+            else if (key == "allow_remote")
+                c.allowRemote = scalar<bool>(v, "allow_remote");
+            else if (key == "client_queue")
+                c.clientQueue = scalar<int>(v, "client_queue");
+            else if (key == "token_file")
+                c.tokenFile = base / text(v, "token_file");
             else
-                throw ConfigError(key + ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonars, "
-                                        "heads, materials, listen, allow_remote, client_queue, token_file)");
+                throw ConfigError(key +
+                                  ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonars, "
+                                  "heads, materials, listen, allow_remote, client_queue, token_file)");
         }
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
@@ -496,7 +587,8 @@ void validate(const RunConfig& c) {
             throw ConfigError("listen: " + url + ": the native protocol is served on tcp://, serial:// and pty://");
         checkReach(endpoint, url, c.allowRemote, "listen");
     }
-    for (std::size_t i = 0; i < c.heads.size(); ++i) validateHead(c.heads[i], "heads[" + std::to_string(i) + "]", c.allowRemote);
+    for (std::size_t i = 0; i < c.heads.size(); ++i)
+        validateHead(c.heads[i], "heads[" + std::to_string(i) + "]", c.allowRemote);
     if (c.clientQueue < 1 || c.clientQueue > 1024)
         throw ConfigError("client_queue: must be within [1, 1024], got " + std::to_string(c.clientQueue));
     for (const auto& out : c.outputs) {

@@ -29,7 +29,7 @@ const char* headLabel(HeadKind kind);
 struct HeadSpec {
     HeadKind kind = HeadKind::Ping360;
     std::string name;  // a config file's default: the type's name
-    Pose mount;  // head (FLU, angle 0 forward) in the vehicle body (FLU)
+    Pose mount;        // head (FLU, angle 0 forward) in the vehicle body (FLU)
     // ping360, ping1d: udp://, serial:// or pty://; oculus: tcp:// (52100 when
     // none is given); nmea0183: any of tcp://, udp://, serial://, pty://
     std::vector<std::string> listen;
@@ -40,10 +40,10 @@ struct HeadSpec {
     // the echo (2R/c) and the line (10 bits a byte at `baud` on a pty; a
     // serial port paces itself). Fast: as soon as it is rendered.
     bool realisticTiming = true;
-    unsigned baud = 115200;  // the line rate a pty is paced at
-    std::string model = "m750d";                    // oculus: m750d or m1200d
-    std::string status = "udp://127.0.0.1:52102";   // oculus: where the status datagrams go, once a second; "" = none
-    std::string sendTo;  // nmea0183: udp://HOST:PORT the sentences are also sent to (by convention port 10110)
+    unsigned baud = 115200;                        // the line rate a pty is paced at
+    std::string model = "m750d";                   // oculus: m750d or m1200d
+    std::string status = "udp://127.0.0.1:52102";  // oculus: where the status datagrams go, once a second; "" = none
+    std::string sendTo;         // nmea0183: udp://HOST:PORT the sentences are also sent to (by convention port 10110)
     std::string talker = "SD";  // nmea0183: talker id
     double offset = 0.0;        // nmea0183: m, DPT offset (+ transducer to waterline, − transducer to keel)
     double rate = 1.0;          // nmea0183: Hz, sentences a second

@@ -53,11 +53,16 @@ std::chrono::milliseconds wrongTokenPause(int n) { return std::chrono::seconds(1
 // token, where there is one. The rest observes (protocol/README.md, Access).
 const char* controlName(const v1::Envelope& m) {
     switch (m.body_case()) {
-        case v1::Envelope::kSetConfig: return "SetConfig";
-        case v1::Envelope::kPose: return "Pose";
-        case v1::Envelope::kPingRequest: return "PingRequest";
-        case v1::Envelope::kSubscribe: return m.subscribe().mode() == v1::STREAM_MODE_FAST ? "Subscribe FAST" : nullptr;
-        default: return nullptr;
+        case v1::Envelope::kSetConfig:
+            return "SetConfig";
+        case v1::Envelope::kPose:
+            return "Pose";
+        case v1::Envelope::kPingRequest:
+            return "PingRequest";
+        case v1::Envelope::kSubscribe:
+            return m.subscribe().mode() == v1::STREAM_MODE_FAST ? "Subscribe FAST" : nullptr;
+        default:
+            return nullptr;
     }
 }
 
@@ -118,7 +123,8 @@ std::optional<std::size_t> Server::sonarNamed(Session& session, std::uint64_t re
         if (sonars_[i].spec.name == name) return i;
     std::string known;
     for (const auto& s : sonars_) known += (known.empty() ? "" : ", ") + s.spec.name;
-    session.sendError(requestId, v1::ERROR_CODE_UNKNOWN_SONAR, "no sonar named '" + name + "' (this server has: " + known + ")");
+    session.sendError(requestId, v1::ERROR_CODE_UNKNOWN_SONAR,
+                      "no sonar named '" + name + "' (this server has: " + known + ")");
     return std::nullopt;
 }
 
@@ -129,7 +135,8 @@ void Server::updateDemand(std::size_t sonar) {
     for (const auto& [id, session] : sessions_) {
         const auto it = session->subscriptions.find(sonar);
         if (it == session->subscriptions.end()) continue;
-        if (it->second.mode == v1::STREAM_MODE_FAST) d.fast = true;
+        if (it->second.mode == v1::STREAM_MODE_FAST)
+            d.fast = true;
         else {
             realtime = true;
             wanted = std::max(wanted, it->second.rate > 0 ? it->second.rate : std::numeric_limits<double>::infinity());
@@ -224,15 +231,15 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 if (m.hello().protocol_major() != v1::PROTOCOL_MAJOR) {
                     session.sendError(rid, v1::ERROR_CODE_UNSUPPORTED_VERSION,
                                       "protocol " + std::to_string(m.hello().protocol_major()) +
-                                          ".x is not served; this server speaks " +
-                                          std::to_string(v1::PROTOCOL_MAJOR) + "." +
-                                          std::to_string(protocol::kProtocolMinor));
+                                          ".x is not served; this server speaks " + std::to_string(v1::PROTOCOL_MAJOR) +
+                                          "." + std::to_string(protocol::kProtocolMinor));
                     session.closeAfterFlush();
                     return;
                 }
                 // A Hello starts a session afresh: on a line it may be another client's.
                 session.authorized = false;
-                if (!config_.token.empty() && !m.hello().token().empty() && !checkToken(session, rid, m.hello().token()))
+                if (!config_.token.empty() && !m.hello().token().empty() &&
+                    !checkToken(session, rid, m.hello().token()))
                     return;
                 return reply(serverInfo());
             case v1::Envelope::kGetConfig: {
@@ -249,7 +256,8 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 ++sonars_[*i].configsQueued;
                 ++session.configsInFlight;
                 updateDemand(*i);
-                renderer_->configure(session.id(), rid, *i, sonars_[*i].spec, native::setsScan(m.set_config().config()));
+                renderer_->configure(session.id(), rid, *i, sonars_[*i].spec,
+                                     native::setsScan(m.set_config().config()));
                 return;  // answered once the render thread has it
             }
             case v1::Envelope::kPose: {
@@ -280,9 +288,9 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 std::optional<Pose> vehicle;
                 if (r.has_vehicle()) vehicle = native::fromMessage(r.vehicle(), "vehicle");
                 if (session.pingsInFlight >= kMaxPingsInFlight)
-                    return session.sendError(rid, v1::ERROR_CODE_BUSY,
-                                             std::to_string(kMaxPingsInFlight) +
-                                                 " pings already queued for this client; wait for a frame");
+                    return session.sendError(
+                        rid, v1::ERROR_CODE_BUSY,
+                        std::to_string(kMaxPingsInFlight) + " pings already queued for this client; wait for a frame");
                 ++session.pingsInFlight;
                 renderer_->requestPing(session.id(), rid, *i, vehicle, r.stamp());
                 return;
@@ -292,8 +300,9 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 const auto i = sonarNamed(session, rid, s.sonar());
                 if (!i) return;
                 if (s.mode() != v1::STREAM_MODE_REALTIME && s.mode() != v1::STREAM_MODE_FAST)
-                    return session.sendError(rid, v1::ERROR_CODE_INVALID_CONFIG,
-                                             "mode: " + std::to_string(int(s.mode())) + " is not REALTIME (1) or FAST (2)");
+                    return session.sendError(
+                        rid, v1::ERROR_CODE_INVALID_CONFIG,
+                        "mode: " + std::to_string(int(s.mode())) + " is not REALTIME (1) or FAST (2)");
                 if (!(s.rate() == 0.0 || (s.rate() >= kMinRate && std::isfinite(s.rate()))))
                     return session.sendError(rid, v1::ERROR_CODE_INVALID_CONFIG,
                                              "rate: must be 0 (no cap) or a finite rate of at least 0.001 Hz");
@@ -308,7 +317,8 @@ void Server::handle(Session& session, const v1::Envelope& m) {
                 updateDemand(*i);
                 return;
             }
-            case v1::Envelope::kGetStats: return reply(stats());
+            case v1::Envelope::kGetStats:
+                return reply(stats());
             default:
                 return session.sendError(rid, v1::ERROR_CODE_NOT_SUPPORTED,
                                          std::string(bodyName(m.body_case())) + " is sent by servers, not to them");
@@ -322,8 +332,10 @@ void Server::deliver(Delivery d) {
     if (d.kind == Delivery::Kind::HeadFrame || d.kind == Delivery::Kind::HeadFailed) {
         const auto head = heads_.find(d.session);
         if (head == heads_.end()) return;
-        if (d.kind == Delivery::Kind::HeadFrame) head->second->onFrame(*d.raw, d.requestId);
-        else head->second->onRenderFailed(d.error, d.requestId);
+        if (d.kind == Delivery::Kind::HeadFrame)
+            head->second->onFrame(*d.raw, d.requestId);
+        else
+            head->second->onRenderFailed(d.error, d.requestId);
         return;
     }
     auto& sonar = sonars_.at(d.sonar);
@@ -377,7 +389,8 @@ void Server::deliver(Delivery d) {
         case Delivery::Kind::StreamFrame:
         case Delivery::Kind::StreamFailed:
         case Delivery::Kind::HeadFrame:
-        case Delivery::Kind::HeadFailed: break;
+        case Delivery::Kind::HeadFailed:
+            break;
     }
 }
 

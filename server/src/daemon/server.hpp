@@ -3,12 +3,12 @@
 // hands rendering to the RenderThread.
 #pragma once
 
-#include <asio.hpp>
-
 #include <chrono>
 #include <map>
 #include <memory>
 #include <vector>
+
+#include <asio.hpp>
 
 #include "daemon/head_session.hpp"
 #include "daemon/render_thread.hpp"
@@ -45,7 +45,7 @@ public:
 
 private:
     struct SonarState {
-        SonarSpec spec;        // as requested, ahead of the render thread
+        SonarSpec spec;         // as requested, ahead of the render thread
         int configsQueued = 0;  // changes the render thread has yet to apply
         std::uint64_t pings = 0;
         v1::StageTimes last, sum;

@@ -8,8 +8,12 @@
 namespace sonarsim::daemon {
 
 Session::Session(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, Server& server, int queueDepth)
-    : id_(id), channel_(std::move(channel)), server_(server), queueDepth_(std::size_t(queueDepth)),
-      retry_(server.io()), deadline_(server.io()) {}
+    : id_(id),
+      channel_(std::move(channel)),
+      server_(server),
+      queueDepth_(std::size_t(queueDepth)),
+      retry_(server.io()),
+      deadline_(server.io()) {}
 
 void Session::start() { read(); }
 
@@ -42,8 +46,10 @@ void Session::read() {
 
 void Session::onBytes(const char* data, std::size_t size) {
     const bool line = channel_->isLine();
-    if (line) lineDecoder_.feed(data, size);
-    else streamDecoder_.feed(data, size);
+    if (line)
+        lineDecoder_.feed(data, size);
+    else
+        streamDecoder_.feed(data, size);
     while (state_ == State::Open) {
         std::optional<std::string> payload;
         try {
@@ -79,7 +85,9 @@ void Session::sendError(std::uint64_t requestId, v1::ErrorCode code, const std::
     send(e);
 }
 
-void Session::sendFrame(std::shared_ptr<const std::string> frame, bool stream) { enqueue(std::move(frame), stream, true); }
+void Session::sendFrame(std::shared_ptr<const std::string> frame, bool stream) {
+    enqueue(std::move(frame), stream, true);
+}
 
 void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, bool sonarFrame) {
     if (state_ == State::Ended || state_ == State::Draining) return;

@@ -86,7 +86,7 @@ private:
     protocol::StreamDecoder streamDecoder_{protocol::kServerMaxPayload};
     protocol::SerialDecoder lineDecoder_{protocol::kServerMaxPayload};
     std::array<char, 64 * 1024> readBuffer_{};
-    std::deque<Out> queue_;  // the front is being written while writing_
+    std::deque<Out> queue_;       // the front is being written while writing_
     std::size_t replyBytes_ = 0;  // queued bytes that may not be dropped
     bool writing_ = false, readDone_ = false;
     State state_ = State::Open;

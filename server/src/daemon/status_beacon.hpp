@@ -2,11 +2,11 @@
 // the daemon runs: a device's "I am here" (the Oculus status message).
 #pragma once
 
-#include <asio.hpp>
-
 #include <chrono>
 #include <memory>
 #include <string>
+
+#include <asio.hpp>
 
 #include "io/byte_channel.hpp"
 

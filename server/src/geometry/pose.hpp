@@ -7,9 +7,9 @@
 // above the sonar's horizontal plane: atan2(z, hypot(x, y)).
 #pragma once
 
-#include <ignition/math/Pose3.hh>
-
 #include <cmath>
+
+#include <ignition/math/Pose3.hh>
 
 namespace sonarsim {
 

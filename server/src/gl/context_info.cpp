@@ -1,11 +1,11 @@
-#include "gl/headless_context.hpp"
-
 #include <GL/gl.h>
+
+#include "gl/headless_context.hpp"
 
 namespace sonarsim::gl {
 
 namespace {
-constexpr GLenum kContextProfileMask = 0x9126;   // GL_CONTEXT_PROFILE_MASK
+constexpr GLenum kContextProfileMask = 0x9126;  // GL_CONTEXT_PROFILE_MASK
 constexpr GLint kCoreProfileBit = 0x00000001;   // GL_CONTEXT_CORE_PROFILE_BIT
 
 std::string glString(GLenum name) {
@@ -25,10 +25,14 @@ Backend parseBackend(const std::string& name) {
 
 std::string backendName(Backend backend) {
     switch (backend) {
-        case Backend::Auto: return "auto";
-        case Backend::EglDevice: return "egl-device";
-        case Backend::EglSurfaceless: return "egl-surfaceless";
-        case Backend::OSMesa: return "osmesa";
+        case Backend::Auto:
+            return "auto";
+        case Backend::EglDevice:
+            return "egl-device";
+        case Backend::EglSurfaceless:
+            return "egl-surfaceless";
+        case Backend::OSMesa:
+            return "osmesa";
     }
     return "?";
 }

@@ -1,11 +1,11 @@
 // EGL backends: the device platform (a GPU when one exists) and Mesa's
 // surfaceless platform (llvmpipe on CPU). Neither needs X or DISPLAY.
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-
 #include <cstring>
 #include <iostream>
 #include <vector>
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
 
 #include "gl/headless_context.hpp"
 
@@ -50,8 +50,17 @@ private:
             throw ContextError(backend + ": " + eglErrorText("eglBindAPI(EGL_OPENGL_API)"));
         // EGL_SURFACE_TYPE defaults to windows, which headless displays lack.
         // Rendering goes to FBOs, so the config's own buffers do not matter.
-        const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                        EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+        const EGLint configAttribs[] = {EGL_SURFACE_TYPE,
+                                        EGL_PBUFFER_BIT,
+                                        EGL_RENDERABLE_TYPE,
+                                        EGL_OPENGL_BIT,
+                                        EGL_RED_SIZE,
+                                        8,
+                                        EGL_GREEN_SIZE,
+                                        8,
+                                        EGL_BLUE_SIZE,
+                                        8,
+                                        EGL_NONE};
         EGLConfig config = nullptr;
         EGLint count = 0;
         if (!eglChooseConfig(display_, configAttribs, &config, 1, &count) || count == 0)
@@ -59,10 +68,8 @@ private:
         // No version attributes: Mesa and NVIDIA then give the newest
         // compatibility profile, which Debian's GL2 build of OSG needs.
         context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, nullptr);
-        if (context_ == EGL_NO_CONTEXT)
-            throw ContextError(backend + ": " + eglErrorText("eglCreateContext"));
-        if (!makeCurrent())
-            throw ContextError(backend + ": " + eglErrorText("eglMakeCurrent(EGL_NO_SURFACE)"));
+        if (context_ == EGL_NO_CONTEXT) throw ContextError(backend + ": " + eglErrorText("eglCreateContext"));
+        if (!makeCurrent()) throw ContextError(backend + ": " + eglErrorText("eglMakeCurrent(EGL_NO_SURFACE)"));
         queryInfo(backend);
     }
 

@@ -1,7 +1,7 @@
 // OSMesa backend, built only into `sonarsimd-osmesa` (see headless_context.hpp).
-#include <GL/osmesa.h>
-
 #include <vector>
+
+#include <GL/osmesa.h>
 
 #include "gl/headless_context.hpp"
 
@@ -12,8 +12,8 @@ namespace {
 class OSMesaHeadlessContext final : public HeadlessContext {
 public:
     OSMesaHeadlessContext() {
-        const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                               OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+        const int attribs[] = {
+            OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
         context_ = OSMesaCreateContextAttribs(attribs, nullptr);
         if (!context_) throw ContextError("osmesa: OSMesaCreateContextAttribs failed");
         try {

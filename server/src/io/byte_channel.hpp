@@ -2,12 +2,12 @@
 // messages. Every call and callback runs on the io_context's thread.
 #pragma once
 
-#include <asio.hpp>
-
 #include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
+
+#include <asio.hpp>
 
 namespace sonarsim::io {
 
@@ -36,16 +36,16 @@ class UdpChannel final : public ByteChannel {
 public:
     explicit UdpChannel(asio::ip::udp::socket socket) : socket_(std::move(socket)) {}
     void asyncReadSome(asio::mutable_buffer buffer, Handler handler) override {
-        socket_.async_receive_from(buffer, from_, [this, handler = std::move(handler)](const std::error_code& ec,
-                                                                                          std::size_t n) {
-            if (!ec) peer_ = from_;
-            handler(ec, n);
-        });
+        socket_.async_receive_from(buffer, from_,
+                                   [this, handler = std::move(handler)](const std::error_code& ec, std::size_t n) {
+                                       if (!ec) peer_ = from_;
+                                       handler(ec, n);
+                                   });
     }
     void asyncWrite(asio::const_buffer buffer, Handler handler) override {
-        if (peer_.port() == 0) return asio::post(socket_.get_executor(), [handler, n = buffer.size()] {
-            handler(asio::error::not_connected, n);
-        });
+        if (peer_.port() == 0)
+            return asio::post(socket_.get_executor(),
+                              [handler, n = buffer.size()] { handler(asio::error::not_connected, n); });
         socket_.async_send_to(buffer, peer_, std::move(handler));
     }
     void close() override {
@@ -83,7 +83,9 @@ public:
         socket_.close(ignored);
     }
     void shutdownSend() override {}
-    std::string peer() const override { return "udp://" + to_.address().to_string() + ":" + std::to_string(to_.port()); }
+    std::string peer() const override {
+        return "udp://" + to_.address().to_string() + ":" + std::to_string(to_.port());
+    }
     bool isLine() const override { return true; }
     bool isDatagram() const override { return true; }
 

@@ -1,8 +1,8 @@
 #include "io/endpoint.hpp"
 
-#include <asio/ip/address.hpp>
-
 #include <stdexcept>
+
+#include <asio/ip/address.hpp>
 
 namespace sonarsim::io {
 
@@ -28,19 +28,22 @@ Endpoint parseEndpoint(const std::string& url) {
     Endpoint e;
     const auto scheme = url.find("://");
     if (scheme == std::string::npos)
-        throw std::invalid_argument("'" + url + "': expected tcp://HOST:PORT, serial:///dev/ttyX?baud=N or pty:///PATH");
+        throw std::invalid_argument("'" + url +
+                                    "': expected tcp://HOST:PORT, serial:///dev/ttyX?baud=N or pty:///PATH");
     const std::string kind = url.substr(0, scheme), rest = url.substr(scheme + 3);
     if (kind == "tcp" || kind == "udp") {
         e.kind = kind == "tcp" ? Endpoint::Kind::Tcp : Endpoint::Kind::Udp;
         std::string host, port;
         if (!rest.empty() && rest[0] == '[') {
             const auto close = rest.find("]:");
-            if (close == std::string::npos) throw std::invalid_argument("'" + url + "': expected " + kind + "://[IPV6]:PORT");
+            if (close == std::string::npos)
+                throw std::invalid_argument("'" + url + "': expected " + kind + "://[IPV6]:PORT");
             host = rest.substr(1, close - 1);
             port = rest.substr(close + 2);
         } else {
             const auto colon = rest.rfind(':');
-            if (colon == std::string::npos) throw std::invalid_argument("'" + url + "': no port (" + kind + "://HOST:PORT)");
+            if (colon == std::string::npos)
+                throw std::invalid_argument("'" + url + "': no port (" + kind + "://HOST:PORT)");
             host = rest.substr(0, colon);
             port = rest.substr(colon + 1);
         }
@@ -84,8 +87,10 @@ std::string toString(const Endpoint& e) {
         case Endpoint::Kind::Udp:
             return std::string(e.kind == Endpoint::Kind::Tcp ? "tcp://" : "udp://") +
                    (e.host.find(':') != std::string::npos ? "[" + e.host + "]" : e.host) + ":" + std::to_string(e.port);
-        case Endpoint::Kind::Serial: return "serial://" + e.path + "?baud=" + std::to_string(e.baud);
-        case Endpoint::Kind::Pty: return "pty://" + e.path;
+        case Endpoint::Kind::Serial:
+            return "serial://" + e.path + "?baud=" + std::to_string(e.baud);
+        case Endpoint::Kind::Pty:
+            return "pty://" + e.path;
     }
     return {};
 }

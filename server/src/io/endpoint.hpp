@@ -9,10 +9,10 @@ namespace sonarsim::io {
 struct Endpoint {
     enum class Kind { Tcp, Udp, Serial, Pty };
     Kind kind = Kind::Tcp;
-    std::string host;         // tcp, udp: a numeric IPv4/IPv6 address or localhost
-    std::uint16_t port = 0;   // tcp, udp: 0 picks a free port
-    std::string path;         // serial: the device; pty: where to link the new terminal
-    unsigned baud = 115200;   // serial
+    std::string host;        // tcp, udp: a numeric IPv4/IPv6 address or localhost
+    std::uint16_t port = 0;  // tcp, udp: 0 picks a free port
+    std::string path;        // serial: the device; pty: where to link the new terminal
+    unsigned baud = 115200;  // serial
 };
 
 // tcp://HOST:PORT, tcp://[V6]:PORT, udp://HOST:PORT, serial:///dev/ttyX?baud=N, pty:///PATH.

@@ -1,13 +1,13 @@
 #include "io/listeners.hpp"
 
-#include <fcntl.h>
-#include <termios.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
 
 namespace sonarsim::io {
 
@@ -152,10 +152,14 @@ private:
 std::unique_ptr<Listener> listen(asio::io_context& io, const Endpoint& endpoint, ChannelHandler onChannel,
                                  PtyHangups hangups) {
     switch (endpoint.kind) {
-        case Endpoint::Kind::Tcp: return std::make_unique<TcpListener>(io, endpoint, std::move(onChannel));
-        case Endpoint::Kind::Udp: return std::make_unique<UdpListener>(io, endpoint, onChannel);
-        case Endpoint::Kind::Serial: return std::make_unique<SerialListener>(io, endpoint, onChannel);
-        case Endpoint::Kind::Pty: return std::make_unique<PtyListener>(io, endpoint, onChannel, hangups);
+        case Endpoint::Kind::Tcp:
+            return std::make_unique<TcpListener>(io, endpoint, std::move(onChannel));
+        case Endpoint::Kind::Udp:
+            return std::make_unique<UdpListener>(io, endpoint, onChannel);
+        case Endpoint::Kind::Serial:
+            return std::make_unique<SerialListener>(io, endpoint, onChannel);
+        case Endpoint::Kind::Pty:
+            return std::make_unique<PtyListener>(io, endpoint, onChannel, hangups);
     }
     throw TransportError("unknown endpoint kind");
 }

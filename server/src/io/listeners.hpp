@@ -2,12 +2,12 @@
 // per TCP connection, one for the life of a serial port or pseudo-terminal.
 #pragma once
 
-#include <asio.hpp>
-
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include <asio.hpp>
 
 #include "io/byte_channel.hpp"
 #include "io/endpoint.hpp"

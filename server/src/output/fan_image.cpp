@@ -1,11 +1,11 @@
 #include "output/fan_image.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace sonarsim::output {
 
@@ -37,8 +37,7 @@ void writeFanImage(const sonar::SonarFrame& f, const std::filesystem::path& file
         for (int k = 0; k < bins; ++k) {
             const float v = f.data[static_cast<size_t>(b) * bins + k];
             const double rel = peak > 0 && v > 0 ? 10.0 * std::log10(v / peak) : -style.dynamicRangeDb;
-            db.at<float>(b, k) = static_cast<float>(
-                255.0 * std::clamp(1.0 + rel / style.dynamicRangeDb, 0.0, 1.0));
+            db.at<float>(b, k) = static_cast<float>(255.0 * std::clamp(1.0 + rel / style.dynamicRangeDb, 0.0, 1.0));
         }
 
     // For each output pixel, the (bin, beam) coordinate to sample.

@@ -1,10 +1,10 @@
 #include "output/npy_writer.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <fstream>
 #include <stdexcept>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace sonarsim::output {
 

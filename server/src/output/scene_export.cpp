@@ -60,7 +60,8 @@ public:
             }
             const osg::Vec3d facet = (w[1] - w[0]) ^ (w[2] - w[0]);
             for (int k = 0; k < 3; ++k) {
-                osg::Vec3d normal = perVertex ? osg::Matrixd::transform3x3(inverse, osg::Vec3d((*n)[f.triangles[t + k]])) : facet;
+                osg::Vec3d normal =
+                    perVertex ? osg::Matrixd::transform3x3(inverse, osg::Vec3d((*n)[f.triangles[t + k]])) : facet;
                 normal.normalize();
                 normals.insert(normals.end(), {normal.x(), normal.y(), normal.z()});
             }
@@ -78,16 +79,19 @@ void exportTriangles(const scene::Scene& scene, const std::filesystem::path& pre
     scene.root->accept(v);
     const std::string n = std::to_string(v.surfaces.size());
     writeNpyArray(prefix.string() + ".triangles.npy", "<f8", "(" + n + ", 3, 3)", v.vertices.data(),
-             v.vertices.size() * sizeof(double));
+                  v.vertices.size() * sizeof(double));
     writeNpyArray(prefix.string() + ".normals.npy", "<f8", "(" + n + ", 3, 3)", v.normals.data(),
                   v.normals.size() * sizeof(double));
     writeNpyArray(prefix.string() + ".surfaces.npy", "<i4", "(" + n + ",)", v.surfaces.data(),
-             v.surfaces.size() * sizeof(std::int32_t));
+                  v.surfaces.size() * sizeof(std::int32_t));
     const auto orNull = [](const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(); };
     nlohmann::json surfaces = nlohmann::json::array();
     for (const auto& m : scene.surfaces)
-        surfaces.push_back({{"name", m.name}, {"lambert_mu", orNull(m.lambertMu)}, {"density", orNull(m.density)},
-                            {"sound_speed", orNull(m.soundSpeed)}, {"roughness", m.roughness}});
+        surfaces.push_back({{"name", m.name},
+                            {"lambert_mu", orNull(m.lambertMu)},
+                            {"density", orNull(m.density)},
+                            {"sound_speed", orNull(m.soundSpeed)},
+                            {"roughness", m.roughness}});
     const std::filesystem::path json = prefix.string() + ".surfaces.json";
     std::ofstream out(json);
     out << surfaces.dump(2) << "\n";

@@ -37,7 +37,7 @@ private:
     std::condition_variable posted_, done_;
     std::deque<std::function<void()>> tasks_;
     std::uint64_t posted_count_ = 0;  // tickets given
-    std::uint64_t finished_ = 0;  // tasks run
+    std::uint64_t finished_ = 0;      // tasks run
     bool stop_ = false;
     std::thread thread_;  // last: it starts once the rest exists
 };

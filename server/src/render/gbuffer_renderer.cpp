@@ -1,12 +1,12 @@
 #include "render/gbuffer_renderer.hpp"
 
-#include <osg/Group>
-#include <osg/Uniform>
-#include <osg/Texture2D>
-
 #include <algorithm>
 #include <chrono>
 #include <string>
+
+#include <osg/Group>
+#include <osg/Texture2D>
+#include <osg/Uniform>
 
 #include "geometry/osg_pose.hpp"
 #include "render/headless_graphics_context.hpp"
@@ -17,9 +17,7 @@ namespace sonarsim::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 constexpr GLenum kTextureRedType = 0x8C10;  // GL_TEXTURE_RED_TYPE
 
@@ -38,8 +36,8 @@ osg::ref_ptr<osg::Texture2D> floatTarget(int width, int height, GLint internalFo
 
 // Reads a texture back into `dst`. On the first frame, also refuses what OSG
 // does silently: an 8-bit target (values clamped to [0, 1]) or no float at all.
-void readTexture(osg::State& state, osg::Texture2D& texture, GLint internalFormat, GLenum format,
-                 float* dst, bool check) {
+void readTexture(osg::State& state, osg::Texture2D& texture, GLint internalFormat, GLenum format, float* dst,
+                 bool check) {
     osg::Texture::TextureObject* object = texture.getTextureObject(state.getContextID());
     if (!object) throw RenderError("a G-buffer target was never created (FBO setup failed)");
     glBindTexture(GL_TEXTURE_2D, object->id());
@@ -48,8 +46,8 @@ void readTexture(osg::State& state, osg::Texture2D& texture, GLint internalForma
         glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, GL_TEXTURE_INTERNAL_FORMAT, &actualFormat);
         glGetTexLevelParameteriv(GL_TEXTURE_2D, 0, kTextureRedType, &redType);
         if (actualFormat != internalFormat || redType != GL_FLOAT)
-            throw RenderError("a G-buffer target is not 32-bit float (internal format " +
-                              std::to_string(actualFormat) + ")");
+            throw RenderError("a G-buffer target is not 32-bit float (internal format " + std::to_string(actualFormat) +
+                              ")");
     }
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glGetTexImage(GL_TEXTURE_2D, 0, format, GL_FLOAT, dst);
@@ -70,8 +68,7 @@ osg::Matrixd GBufferRenderer::cameraToWorld(const Pose& sonarPose, double viewYa
 }
 
 GBufferRenderer::GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene,
-                                 osg::ref_ptr<osg::Program> program, std::vector<ViewSpec> views,
-                                 ClipPlanes clip)
+                                 osg::ref_ptr<osg::Program> program, std::vector<ViewSpec> views, ClipPlanes clip)
     : views_(std::move(views)), program_(std::move(program)) {
     int maxW = 1, maxH = 1;
     for (const auto& v : views_) {

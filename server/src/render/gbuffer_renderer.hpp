@@ -7,13 +7,13 @@
 // and readback are timed apart.
 #pragma once
 
+#include <memory>
+#include <vector>
+
 #include <osg/Node>
 #include <osg/Program>
 #include <osg/Texture2D>
 #include <osgViewer/Viewer>
-
-#include <memory>
-#include <vector>
 
 #include "geometry/pose.hpp"
 #include "gl/headless_context.hpp"
@@ -35,8 +35,8 @@ class GBufferRenderer {
 public:
     // `context` must outlive the renderer. Throws RenderError if GL cannot
     // provide what the G-buffer needs (checked on the first frame).
-    GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene,
-                    osg::ref_ptr<osg::Program> program, std::vector<ViewSpec> views, ClipPlanes clip);
+    GBufferRenderer(gl::HeadlessContext& context, osg::ref_ptr<osg::Node> scene, osg::ref_ptr<osg::Program> program,
+                    std::vector<ViewSpec> views, ClipPlanes clip);
     ~GBufferRenderer();
     GBufferRenderer(const GBufferRenderer&) = delete;
     GBufferRenderer& operator=(const GBufferRenderer&) = delete;

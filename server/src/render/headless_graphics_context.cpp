@@ -4,8 +4,7 @@
 
 namespace sonarsim::render {
 
-HeadlessGraphicsContext::HeadlessGraphicsContext(gl::HeadlessContext& native, int width, int height)
-    : native_(native) {
+HeadlessGraphicsContext::HeadlessGraphicsContext(gl::HeadlessContext& native, int width, int height) : native_(native) {
     auto traits = new osg::GraphicsContext::Traits;
     traits->width = width;
     traits->height = height;

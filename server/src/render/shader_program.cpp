@@ -1,9 +1,9 @@
 #include "render/shader_program.hpp"
 
-#include <osg/Shader>
-
 #include <fstream>
 #include <sstream>
+
+#include <osg/Shader>
 
 namespace sonarsim::render {
 

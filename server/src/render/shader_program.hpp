@@ -1,10 +1,10 @@
 // Loads the G-buffer GLSL program from the shaders/ directory at run time.
 #pragma once
 
-#include <osg/Program>
-
 #include <filesystem>
 #include <stdexcept>
+
+#include <osg/Program>
 
 namespace sonarsim::render {
 

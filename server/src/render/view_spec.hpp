@@ -9,10 +9,10 @@ namespace sonarsim::render {
 // focal length spans [-tanHalfWidth, tanHalfWidth] × [-tanHalfHeight,
 // tanHalfHeight]; pixel (col, row) has row 0 at the bottom, as GL reads it.
 struct ViewSpec {
-    double yaw = 0.0;            // bearing of the optical axis, rad, positive to starboard
+    double yaw = 0.0;  // bearing of the optical axis, rad, positive to starboard
     double tanHalfWidth = 0.0;
     double tanHalfHeight = 0.0;
-    int width = 0;               // pixels
+    int width = 0;  // pixels
     int height = 0;
 };
 

@@ -1,19 +1,18 @@
 #include "scene/mesh_loader.hpp"
 
-#include <osgDB/Callbacks>
-#include <osgDB/FileNameUtils>
-#include <osgDB/ReadFile>
-#include <osgDB/Registry>
-#include <osgUtil/SmoothingVisitor>
-
-#include <osg/Geometry>
-#include <osg/NodeVisitor>
-
 #include <algorithm>
 #include <mutex>
 #include <optional>
 #include <utility>
 #include <vector>
+
+#include <osg/Geometry>
+#include <osg/NodeVisitor>
+#include <osgDB/Callbacks>
+#include <osgDB/FileNameUtils>
+#include <osgDB/ReadFile>
+#include <osgDB/Registry>
+#include <osgUtil/SmoothingVisitor>
 
 #include "scene/mesh_tiling.hpp"
 #include "scene/scene_error.hpp"
@@ -123,7 +122,8 @@ private:
 class RegistryConfined {
 public:
     explicit RegistryConfined(ConfinedFiles* confined)
-        : registry_(*osgDB::Registry::instance()), find_(registry_.getFindFileCallback()),
+        : registry_(*osgDB::Registry::instance()),
+          find_(registry_.getFindFileCallback()),
           read_(registry_.getReadFileCallback()) {
         registry_.setFindFileCallback(confined);
         registry_.setReadFileCallback(confined);

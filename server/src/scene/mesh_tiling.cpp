@@ -1,15 +1,15 @@
 #include "scene/mesh_tiling.hpp"
 
-#include <osg/Geode>
-#include <osg/Geometry>
-#include <osg/NodeVisitor>
-#include <osg/TriangleIndexFunctor>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <unordered_map>
 #include <vector>
+
+#include <osg/Geode>
+#include <osg/Geometry>
+#include <osg/NodeVisitor>
+#include <osg/TriangleIndexFunctor>
 
 namespace sonarsim::scene {
 
@@ -32,7 +32,8 @@ std::vector<osg::ref_ptr<osg::Geometry>> tile(osg::Geometry& geometry, unsigned 
     const auto* normals = dynamic_cast<const osg::Vec3Array*>(geometry.getNormalArray());
     const bool perVertexNormals = normals && geometry.getNormalArray()->getBinding() == osg::Array::BIND_PER_VERTEX &&
                                   normals->size() == vertices->size();
-    const bool overallNormal = normals && !normals->empty() && geometry.getNormalArray()->getBinding() == osg::Array::BIND_OVERALL;
+    const bool overallNormal =
+        normals && !normals->empty() && geometry.getNormalArray()->getBinding() == osg::Array::BIND_OVERALL;
 
     // A grid over the two longest sides of the bounding box.
     osg::BoundingBox box;
@@ -64,8 +65,10 @@ std::vector<osg::ref_ptr<osg::Geometry>> tile(osg::Geometry& geometry, unsigned 
                 auto [it, added] = remap.try_emplace(i, static_cast<unsigned>(v->size()));
                 if (added) {
                     v->push_back((*vertices)[i]);
-                    if (perVertexNormals) n->push_back((*normals)[i]);
-                    else if (overallNormal) n->push_back(normals->front());
+                    if (perVertexNormals)
+                        n->push_back((*normals)[i]);
+                    else if (overallNormal)
+                        n->push_back(normals->front());
                 }
                 indices->push_back(it->second);
             }

@@ -12,9 +12,7 @@ namespace sonarsim::scene {
 namespace fs = std::filesystem;
 
 namespace {
-bool startsWith(const std::string& s, const std::string& prefix) {
-    return s.compare(0, prefix.size(), prefix) == 0;
-}
+bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
 
 // `p` with symlinks, "." and ".." resolved as far as it exists.
 fs::path realPath(const fs::path& p) {
@@ -57,11 +55,11 @@ std::vector<fs::path> ResourceResolver::folders(const fs::path& baseDir) const {
 }
 
 std::optional<std::string> ResourceResolver::refusal(const fs::path& file, const fs::path& baseDir,
-                                                    const std::string& what) const {
+                                                     const std::string& what) const {
     const auto within = [&](const fs::path& root) { return isWithin(file, root); };
     if (within(baseDir) || std::any_of(searchPaths_.begin(), searchPaths_.end(), within)) return std::nullopt;
-    std::string msg = what + " names " + realPath(file).string() + ", outside the folders a scene may read from: " +
-                      baseDir.string() + " (the SDF file's)";
+    std::string msg = what + " names " + realPath(file).string() +
+                      ", outside the folders a scene may read from: " + baseDir.string() + " (the SDF file's)";
     for (const auto& root : searchPaths_) msg += ", " + root.string();
     return msg + "; add its folder to resource_path to allow it";
 }

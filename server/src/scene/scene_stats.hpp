@@ -1,8 +1,8 @@
 #pragma once
 
-#include <osg/Node>
-
 #include <cstddef>
+
+#include <osg/Node>
 
 namespace sonarsim::scene {
 

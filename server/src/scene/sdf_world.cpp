@@ -1,8 +1,10 @@
 #include "scene/sdf_world.hpp"
 
+#include <cctype>
+#include <sstream>
+
 #include <osg/MatrixTransform>
 #include <osg/Uniform>
-
 #include <sdf/Box.hh>
 #include <sdf/Cylinder.hh>
 #include <sdf/Geometry.hh>
@@ -17,9 +19,6 @@
 #include <sdf/Sphere.hh>
 #include <sdf/Visual.hh>
 #include <sdf/World.hh>
-
-#include <cctype>
-#include <sstream>
 
 #include "geometry/osg_pose.hpp"
 #include "scene/mesh_loader.hpp"
@@ -49,14 +48,14 @@ Pose resolvedPose(const T& element, const std::string& context) {
 
 class WorldBuilder {
 public:
-    WorldBuilder(const fs::path& file, const ResourceResolver& resolver, const std::vector<acoustics::Material>& materials)
+    WorldBuilder(const fs::path& file, const ResourceResolver& resolver,
+                 const std::vector<acoustics::Material>& materials)
         : file_(file), resolver_(resolver), materials_(materials) {}
 
     void addModel(const sdf::Model& model, const Pose& parent, const std::string& scope) {
         const std::string name = scope + model.Name();
         const Pose modelPose = parent * resolvedPose(model, where(name));
-        for (uint64_t i = 0; i < model.ModelCount(); ++i)
-            addModel(*model.ModelByIndex(i), modelPose, name + "::");
+        for (uint64_t i = 0; i < model.ModelCount(); ++i) addModel(*model.ModelByIndex(i), modelPose, name + "::");
         for (uint64_t i = 0; i < model.LinkCount(); ++i) {
             const sdf::Link& link = *model.LinkByIndex(i);
             const std::string linkName = name + "::" + link.Name();
@@ -98,14 +97,15 @@ private:
             if (!found) {
                 std::string known;
                 for (const auto& k : materials_) known += (known.empty() ? "" : ", ") + k.name;
-                throw SceneError(where(name) + ": sonarsim:material '" + wanted + "' is not a material (known: " +
-                                 known + ")");
+                throw SceneError(where(name) + ": sonarsim:material '" + wanted +
+                                 "' is not a material (known: " + known + ")");
             }
             m = *found;
         } else if (e && e->HasElement("sonarsim:reflectivity")) {
             const double mu = reflectivity(visual, name);
             m = acoustics::Material{"reflectivity " + std::to_string(mu), mu, std::nullopt, std::nullopt, 0.0};
-        } else if (const acoustics::Material* named = materialInWords(visual.Material() ? visual.Material()->ScriptName() : "");
+        } else if (const acoustics::Material* named =
+                       materialInWords(visual.Material() ? visual.Material()->ScriptName() : "");
                    named) {
             m = *named;
         } else if (const acoustics::Material* fromName = materialInWords(visual.Name()); fromName) {
@@ -159,16 +159,20 @@ private:
 
     osg::ref_ptr<osg::Node> makeShape(const sdf::Geometry& geom, const std::string& name) {
         switch (geom.Type()) {
-            case sdf::GeometryType::BOX: return makeBox(geom.BoxShape()->Size());
+            case sdf::GeometryType::BOX:
+                return makeBox(geom.BoxShape()->Size());
             case sdf::GeometryType::CYLINDER:
                 return makeCylinder(geom.CylinderShape()->Radius(), geom.CylinderShape()->Length());
-            case sdf::GeometryType::SPHERE: return makeSphere(geom.SphereShape()->Radius());
+            case sdf::GeometryType::SPHERE:
+                return makeSphere(geom.SphereShape()->Radius());
             case sdf::GeometryType::PLANE: {
                 const sdf::Plane& p = *geom.PlaneShape();
                 return makePlane(p.Normal(), p.Size().X(), p.Size().Y());
             }
-            case sdf::GeometryType::MESH: return makeMesh(*geom.MeshShape(), name);
-            case sdf::GeometryType::EMPTY: return nullptr;
+            case sdf::GeometryType::MESH:
+                return makeMesh(*geom.MeshShape(), name);
+            case sdf::GeometryType::EMPTY:
+                return nullptr;
             default:
                 throw SceneError(where(name) +
                                  ": unsupported geometry (supported: box, cylinder, sphere, plane, mesh)");
@@ -183,8 +187,8 @@ private:
         } catch (const SceneError& e) {
             throw SceneError(where(name) + ": " + e.what());
         }
-        osg::ref_ptr<osg::MatrixTransform> scale = new osg::MatrixTransform(
-            osg::Matrixd::scale(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z()));
+        osg::ref_ptr<osg::MatrixTransform> scale =
+            new osg::MatrixTransform(osg::Matrixd::scale(mesh.Scale().X(), mesh.Scale().Y(), mesh.Scale().Z()));
         // By value: the mesh's nodes may keep it past this scene's loading.
         FileGuard mayRead = [resolver = resolver_, base, path](const fs::path& file, const std::string& asked) {
             return resolver.refusal(file, base, "'" + asked + "', which mesh " + path.string() + " refers to,");
@@ -213,7 +217,8 @@ void confineIncludes(const sdf::ElementPtr& element, const fs::path& includer, c
     std::error_code ec;
     const fs::path file = named.empty() || named == includer || !fs::is_regular_file(named, ec) ? includer : named;
     if (file != includer)
-        if (const auto why = resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
+        if (const auto why =
+                resolver.refusal(file, fs::absolute(includer).parent_path(), "an <include> in " + includer.string()))
             throw SceneError(*why);
     for (sdf::ElementPtr child = element->GetFirstElement(); child; child = child->GetNextElement())
         confineIncludes(child, file, resolver);
@@ -236,10 +241,11 @@ sdf::ParserConfig confinedParser(const fs::path& sceneDir, const ResourceResolve
         }
     });
     config.RegisterCustomModelParser([&resolver, &refused, sceneDir](const sdf::NestedInclude& include,
-                                                                      sdf::Errors& errors) -> sdf::InterfaceModelPtr {
+                                                                     sdf::Errors& errors) -> sdf::InterfaceModelPtr {
         const sdf::ElementPtr at = include.IncludeElement();
         const fs::path base = at && !at->FilePath().empty() ? fs::absolute(at->FilePath()).parent_path() : sceneDir;
-        if (const auto why = resolver.refusal(include.ResolvedFileName(), base, "include URI '" + include.Uri() + "'")) {
+        if (const auto why =
+                resolver.refusal(include.ResolvedFileName(), base, "include URI '" + include.Uri() + "'")) {
             if (refused.empty()) refused = *why;
             errors.emplace_back(sdf::ErrorCode::URI_LOOKUP, *why);
         }
@@ -266,7 +272,8 @@ Scene loadSdfWorld(const fs::path& file, const ResourceResolver& resolver,
         throw SceneError(file.string() + ": invalid SDF: libsdformat threw " + e.what() +
                          " (libsdformat 12 does for an <sdf version> that is not a number, such as \"1.,9\")");
     }
-    if (!errors.empty()) throw SceneError(file.string() + ": " + (refused.empty() ? "invalid SDF:" + errorsText(errors) : refused));
+    if (!errors.empty())
+        throw SceneError(file.string() + ": " + (refused.empty() ? "invalid SDF:" + errorsText(errors) : refused));
     confineIncludes(root.Element(), absolute, resolver);
 
     WorldBuilder builder(absolute, resolver, materials);

@@ -1,11 +1,11 @@
 // Loads an SDF world (or a single model) into an OSG scene graph.
 #pragma once
 
-#include <osg/Group>
-
 #include <cstddef>
 #include <filesystem>
 #include <vector>
+
+#include <osg/Group>
 
 #include "acoustics/material.hpp"
 #include "scene/resource_resolver.hpp"

@@ -1,12 +1,12 @@
 #include "scene/shapes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <osg/Geode>
 #include <osg/Geometry>
 #include <osg/Shape>
 #include <osg/ShapeDrawable>
-
-#include <algorithm>
-#include <cmath>
 
 namespace sonarsim::scene {
 
@@ -44,7 +44,9 @@ osg::ref_ptr<osg::Node> makeCylinder(double radius, double length) {
     return shapeNode(new osg::Cylinder(osg::Vec3(), float(radius), float(length)), radius);
 }
 
-osg::ref_ptr<osg::Node> makeSphere(double radius) { return shapeNode(new osg::Sphere(osg::Vec3(), float(radius)), radius); }
+osg::ref_ptr<osg::Node> makeSphere(double radius) {
+    return shapeNode(new osg::Sphere(osg::Vec3(), float(radius)), radius);
+}
 
 osg::ref_ptr<osg::Node> makePlane(const Vec3& normal, double sizeX, double sizeY) {
     Vec3 n = normal.Normalized();

@@ -43,10 +43,11 @@ std::vector<PixelTap> buildBeamLut(const render::ViewSpec& v, const FlsConfig& c
                 const double a0 = std::max(-0.5, (edgeU(b) - r.u) / r.du);
                 const double a1 = std::min(0.5, (edgeU(b + 1) - r.u) / r.du);
                 if (a1 <= a0) continue;
-                taps.push_back({static_cast<std::uint32_t>(row * v.width + col), static_cast<std::uint32_t>(b),
-                                static_cast<float>(r.solidAngle * (a1 - a0) * (b1 - b0) * c.verticalWeight(r.elevation)),
-                                static_cast<float>((a0 + a1) / 2), static_cast<float>(a1 - a0),
-                                static_cast<float>((b0 + b1) / 2), static_cast<float>(b1 - b0)});
+                taps.push_back(
+                    {static_cast<std::uint32_t>(row * v.width + col), static_cast<std::uint32_t>(b),
+                     static_cast<float>(r.solidAngle * (a1 - a0) * (b1 - b0) * c.verticalWeight(r.elevation)),
+                     static_cast<float>((a0 + a1) / 2), static_cast<float>(a1 - a0), static_cast<float>((b0 + b1) / 2),
+                     static_cast<float>(b1 - b0)});
             }
         }
     }

@@ -29,17 +29,17 @@ namespace sonarsim::sonar {
 struct PixelTap {
     std::uint32_t pixel;  // index into the view's G-buffer (row-major, bottom row first)
     std::uint32_t beam;
-    float solidAngle;     // sr, of this part
+    float solidAngle;  // sr, of this part
     float colCentre, colWidth;
     float rowCentre, rowWidth;
 };
 
 struct PixelRay {
-    double azimuth;    // rad, positive to starboard, through the pixel centre
-    double elevation;  // rad, true elevation, through the pixel centre
-    double solidAngle; // sr
-    double u, w;       // image-plane coordinates of the centre at unit focal length
-    double du, dw;     // pixel size in the image plane
+    double azimuth;     // rad, positive to starboard, through the pixel centre
+    double elevation;   // rad, true elevation, through the pixel centre
+    double solidAngle;  // sr
+    double u, w;        // image-plane coordinates of the centre at unit focal length
+    double du, dw;      // pixel size in the image plane
 };
 
 // The ray through the centre of pixel (col, row) of `view`.

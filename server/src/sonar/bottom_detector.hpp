@@ -30,9 +30,9 @@
 namespace sonarsim::sonar {
 
 struct BottomDetectorSettings {
-    double threshold = 0.5;     // fraction of the peak's energy (−3 dB) at which an echo begins
-    double minSnrDb = 10.0;     // dB the peak must stand above the noise floor
-    double fullSnrDb = 30.0;    // dB above the noise floor at which the peak is fully trusted
+    double threshold = 0.5;   // fraction of the peak's energy (−3 dB) at which an echo begins
+    double minSnrDb = 10.0;   // dB the peak must stand above the noise floor
+    double fullSnrDb = 30.0;  // dB above the noise floor at which the peak is fully trusted
 };
 
 struct BottomEcho {

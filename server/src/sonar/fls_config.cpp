@@ -1,10 +1,10 @@
 #include "sonar/fls_config.hpp"
 
-#include "acoustics/beam_pattern.hpp"
-
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+
+#include "acoustics/beam_pattern.hpp"
 
 namespace sonarsim::sonar {
 
@@ -32,8 +32,8 @@ bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
     };
     return a.fovHorizontal == b.fovHorizontal && a.apertureVertical == b.apertureVertical && a.beams == b.beams &&
            a.bins == b.bins && a.minRange == b.minRange && a.maxRange == b.maxRange &&
-           size(a.renderSize) == size(b.renderSize) && a.views == b.views && a.acoustics.beamPattern == b.acoustics.beamPattern &&
-           a.beamWidth() == b.beamWidth();
+           size(a.renderSize) == size(b.renderSize) && a.views == b.views &&
+           a.acoustics.beamPattern == b.acoustics.beamPattern && a.beamWidth() == b.beamWidth();
 }
 
 void validate(const FlsConfig& c) {
@@ -43,9 +43,11 @@ void validate(const FlsConfig& c) {
         failField("aperture_deg", "must be within (0, 120] degrees", rad2deg(c.apertureVertical));
     if (c.beams < 1 || c.beams > FlsLimits::kMaxBeams)
         failField("beams", "must be within [1, " + std::to_string(FlsLimits::kMaxBeams) + "]", c.beams);
-    if (c.receiveBeamWidth && !(*c.receiveBeamWidth >= FlsLimits::kMinBeamWidth && *c.receiveBeamWidth <= c.fovHorizontal &&
-                                *c.receiveBeamWidth <= FlsLimits::kMaxBeamWidth))
-        failField("beam_width_deg", "must be within [0.01, 90] degrees and at most fov_deg", rad2deg(*c.receiveBeamWidth));
+    if (c.receiveBeamWidth &&
+        !(*c.receiveBeamWidth >= FlsLimits::kMinBeamWidth && *c.receiveBeamWidth <= c.fovHorizontal &&
+          *c.receiveBeamWidth <= FlsLimits::kMaxBeamWidth))
+        failField("beam_width_deg", "must be within [0.01, 90] degrees and at most fov_deg",
+                  rad2deg(*c.receiveBeamWidth));
     if (c.bins < 1 || c.bins > FlsLimits::kMaxBins)
         failField("bins", "must be within [1, " + std::to_string(FlsLimits::kMaxBins) + "]", c.bins);
     if (!(c.minRange >= 0.0 && std::isfinite(c.minRange)))
@@ -69,15 +71,19 @@ void validate(const FlsConfig& c) {
     if (c.views) {
         const int fewest = static_cast<int>(std::ceil(c.fovHorizontal / FlsLimits::kWidestView - 1e-9));
         if (*c.views < fewest || *c.views > FlsLimits::kMaxViews)
-            failField("views", "must be within [" + std::to_string(fewest) + ", " + std::to_string(FlsLimits::kMaxViews) +
-                                   "] (at most 120 degrees a view)", *c.views);
+            failField("views",
+                      "must be within [" + std::to_string(fewest) + ", " + std::to_string(FlsLimits::kMaxViews) +
+                          "] (at most 120 degrees a view)",
+                      *c.views);
     }
     if (c.renderSize) {
         const auto& s = *c.renderSize;
         if (s.width < 1 || s.width > FlsLimits::kMaxRenderSize)
-            failField("render_size", "width must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.width);
+            failField("render_size", "width must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px",
+                      s.width);
         if (s.height < 1 || s.height > FlsLimits::kMaxRenderSize)
-            failField("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px", s.height);
+            failField("render_size", "height must be within [1, " + std::to_string(FlsLimits::kMaxRenderSize) + "] px",
+                      s.height);
     }
 }
 

@@ -51,23 +51,23 @@ struct RenderSize {
 };
 
 struct FlsConfig {
-    double fovHorizontal = deg2rad(120.0);  // rad, total horizontal field
+    double fovHorizontal = deg2rad(120.0);    // rad, total horizontal field
     double apertureVertical = deg2rad(20.0);  // rad, total true-elevation aperture
     int beams = 256;
     int bins = 500;
-    double minRange = 0.5;   // m
-    double maxRange = 50.0;  // m
+    double minRange = 0.5;                               // m
+    double maxRange = 50.0;                              // m
     double soundSpeed = acoustics::kSoundSpeedSeawater;  // m/s
-    std::optional<RenderSize> renderSize;  // per view; automatic when empty
+    std::optional<RenderSize> renderSize;                // per view; automatic when empty
     std::optional<int> views;  // views the field is split into; automatic (≤ 90° each) when empty
     // The seed's FLS example configuration (docs/seed-method.md) runs at 350 kHz.
-    double frequency = 350e3;  // Hz, carrier
-    double gainDb = 0.0;       // applied to the echo energy
-    std::uint64_t seed = 0;    // for speckle and noise (acoustics)
-    double maxPingRate = 15.0; // Hz, cap on the realtime rate (below c / 2R)
+    double frequency = 350e3;   // Hz, carrier
+    double gainDb = 0.0;        // applied to the echo energy
+    std::uint64_t seed = 0;     // for speckle and noise (acoustics)
+    double maxPingRate = 15.0;  // Hz, cap on the realtime rate (below c / 2R)
     SampleType sampleType = SampleType::F32;
-    double dbMin = -100.0;  // dB re the source level, u8/u16 code 0
-    double dbMax = -20.0;   // dB, the top code
+    double dbMin = -100.0;                // dB re the source level, u8/u16 code 0
+    double dbMax = -20.0;                 // dB, the top code
     acoustics::AcousticConfig acoustics;  // the echo model's terms; all but absorption and 20log TVG off
     // rad, −3 dB azimuth width of each receive beam. Real heads space their
     // beams closer than they are wide (a Gemini 720is: 1.0° beams every

@@ -57,7 +57,8 @@ std::vector<acoustics::SurfaceLaw> surfaceLaws(const std::vector<acoustics::Mate
 // The seed's absorption: Ainslie–McColm in Np/m (docs/seed-method.md §5), or none.
 double cerqueiraAlpha(const FlsConfig& c) {
     if (!c.acoustics.absorption) return 0.0;
-    return acoustics::dbPerMetreToNepersPerMetre(acoustics::ainslieMcColmDbPerKm(c.frequency, c.acoustics.water) / 1000.0);
+    return acoustics::dbPerMetreToNepersPerMetre(acoustics::ainslieMcColmDbPerKm(c.frequency, c.acoustics.water) /
+                                                 1000.0);
 }
 }  // namespace
 
@@ -71,8 +72,7 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vec
       cerqueiraAlpha_(cerqueiraAlpha(config_)) {
     views_ = planViews(config_);
     for (int b = 0; b < config_.beams; ++b)
-        beamAzimuths_.push_back(
-            static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
+        beamAzimuths_.push_back(static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
     for (int k = 0; k < config_.bins; ++k)
         binRanges_.push_back(static_cast<float>(config_.minRange + (k + 0.5) * config_.binLength()));
     splitBeams(threads);
@@ -120,11 +120,9 @@ void ForwardLookingSonar::retune(const FlsConfig& config) {
     cerqueiraAlpha_ = cerqueiraAlpha(config_);
 }
 
-SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers,
-                                          const Pose& sonarPose, std::uint64_t pingNumber,
-                                          double timestamp, BinningStats* stats) {
-    if (gbuffers.size() != views_.size())
-        throw std::logic_error("makeFrame: one G-buffer per view expected");
+SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
+                                          std::uint64_t pingNumber, double timestamp, BinningStats* stats) {
+    if (gbuffers.size() != views_.size()) throw std::logic_error("makeFrame: one G-buffer per view expected");
     SonarFrame f;
     f.pingNumber = pingNumber;
     f.timestamp = timestamp;
@@ -149,8 +147,8 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     }
     const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
     const Surfaces surfaces{materials_.empty() ? nullptr : &laws_};
-    const SpeckleField field{nullptr, sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell, echo_.twoK(),
-                             config_.seed};
+    const SpeckleField field{nullptr,      sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell,
+                             echo_.twoK(), config_.seed};
 
     // Each share clears, fills and finishes only its own beams' cells, so all
     // write one accumulator, and need no merging.

@@ -34,8 +34,8 @@ public:
     // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Binned in
     // parallel, one share of the beams per core; integer sums make the frame
     // independent of how the work was shared.
-    SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
-                         std::uint64_t pingNumber, double timestamp, BinningStats* stats = nullptr);
+    SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose, std::uint64_t pingNumber,
+                         double timestamp, BinningStats* stats = nullptr);
 
 private:
     // The taps of one worker: those of its beams, view by view. Beams are

@@ -18,7 +18,7 @@ namespace sonarsim::sonar {
 // Valid ranges of each field; validate() names the field that is out of them.
 struct MsisLimits {
     static constexpr double kMinBeamWidth = deg2rad(0.1);
-    static constexpr double kMaxBeamWidth = deg2rad(90.0);   // one pinhole view
+    static constexpr double kMaxBeamWidth = deg2rad(90.0);  // one pinhole view
     static constexpr double kMaxStep = deg2rad(90.0);
     static constexpr double kMaxMotorStepTime = 10.0;  // s
 };
@@ -39,13 +39,13 @@ struct MsisConfig {
     double beamWidth = deg2rad(3.0);          // rad, horizontal beamwidth
     double apertureVertical = deg2rad(35.0);  // rad, vertical beamwidth (true elevation)
     int bins = 500;
-    double minRange = 0.5;   // m
-    double maxRange = 50.0;  // m
+    double minRange = 0.5;                               // m
+    double maxRange = 50.0;                              // m
     double soundSpeed = acoustics::kSoundSpeedSeawater;  // m/s
-    double frequency = 300e3;                  // Hz, carrier
-    double step = deg2rad(1.8);                // rad, head motion per ping
-    double sectorStart = deg2rad(-180.0);      // rad, first angle; in [-π, π]
-    double sectorStop = deg2rad(180.0);        // rad, in (sectorStart, sectorStart + 2π]
+    double frequency = 300e3;                            // Hz, carrier
+    double step = deg2rad(1.8);                          // rad, head motion per ping
+    double sectorStart = deg2rad(-180.0);                // rad, first angle; in [-π, π]
+    double sectorStop = deg2rad(180.0);                  // rad, in (sectorStart, sectorStart + 2π]
     ScanMode mode = ScanMode::Continuous;
     double motorStepTime = 0.0;  // s the motor takes per step
     double maxPingRate = 15.0;   // Hz, cap on the ping rate (as FlsConfig's)

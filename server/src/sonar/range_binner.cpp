@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <stdexcept>
 
 #include "acoustics/backscatter.hpp"
@@ -105,7 +104,8 @@ void BinAccumulator::finishBeams(std::vector<float>& out, int first, int end) co
         for (size_t b = 0; b < n; ++b) {
             // A bin inside a return may round a few units below zero, never more.
             const std::int64_t units = std::max<std::int64_t>(0, static_cast<std::int64_t>(value[b]));
-            o[b * bins] = static_cast<float>(static_cast<double>(units) * (1.0 / kUnitsPerEnergy));  // exact: a power of two
+            o[b * bins] =
+                static_cast<float>(static_cast<double>(units) * (1.0 / kUnitsPerEnergy));  // exact: a power of two
         }
     }
 }
@@ -158,7 +158,8 @@ void accumulateCerqueira(const render::GBuffer& g, const std::vector<PixelTap>& 
     for (const PixelTap& t : taps) {
         const float* p = px + 4 * static_cast<size_t>(t.pixel);
         if (p[3] == 0.0f) continue;
-        const TapRange r = tapRange(p, grad[2 * static_cast<size_t>(t.pixel)], grad[2 * static_cast<size_t>(t.pixel) + 1], t);
+        const TapRange r =
+            tapRange(p, grad[2 * static_cast<size_t>(t.pixel)], grad[2 * static_cast<size_t>(t.pixel) + 1], t);
         const double intensity = acoustics::cerqueiraIntensity(surfaces.lambertMu(p[2]), p[1], r.range, alpha);
         const double x = (r.range - w.minRange) * scale;
         if (!std::isfinite(intensity + x) || x < 0.0 || x >= w.bins) continue;
@@ -219,7 +220,8 @@ BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const Pixe
     double inverseCell = 0.0, turnsPerMetre = 0.0, cellScale = 0.0;
     if constexpr (kSpeckle) {
         const Quat& q = field->orientation;
-        const Vec3 ex = q.RotateVector(Vec3(1, 0, 0)), ey = q.RotateVector(Vec3(0, 1, 0)), ez = q.RotateVector(Vec3(0, 0, 1));
+        const Vec3 ex = q.RotateVector(Vec3(1, 0, 0)), ey = q.RotateVector(Vec3(0, 1, 0)),
+                   ez = q.RotateVector(Vec3(0, 0, 1));
         const double m[9] = {ex.X(), ey.X(), ez.X(), ex.Y(), ey.Y(), ez.Y(), ex.Z(), ey.Z(), ez.Z()};
         std::copy(m, m + 9, rot);
         inverseCell = 1.0 / field->cell;

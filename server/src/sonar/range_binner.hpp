@@ -141,7 +141,7 @@ private:
 
     RangeWindow window_;
     int beams_;
-    size_t stride_;                   // beams: one bin's row
+    size_t stride_;                    // beams: one bin's row
     std::vector<std::uint64_t> diff_;  // (bins + 3) × beams
 };
 
@@ -165,8 +165,8 @@ public:
     void clearBeams(int first, int end);
 
 private:
-    static constexpr double kUnitsPerAmplitude = 4294967296.0;       // 2^32; |√E g| < 64
-    static constexpr double kUnitsPerEnergy = 72057594037927936.0;   // 2^56, as BinAccumulator
+    static constexpr double kUnitsPerAmplitude = 4294967296.0;      // 2^32; |√E g| < 64
+    static constexpr double kUnitsPerEnergy = 72057594037927936.0;  // 2^56, as BinAccumulator
     static std::int64_t rounded(double x) { return static_cast<std::int64_t>(x + (x >= 0.0 ? 0.5 : -0.5)); }
     struct Cell {
         std::int64_t re = 0, im = 0, energy = 0;
@@ -180,10 +180,10 @@ private:
 // scatterer is found in world coordinates.
 struct SpeckleField {
     const std::vector<float>* directions;  // 3 per pixel, sonar frame (FLU)
-    Vec3 position;                          // sonar in the world, m (double: UTM-size coordinates)
+    Vec3 position;                         // sonar in the world, m (double: UTM-size coordinates)
     Quat orientation;
-    double cell;                            // m
-    double twoK;                            // rad per metre of range
+    double cell;  // m
+    double twoK;  // rad per metre of range
     std::uint64_t seed;
 };
 

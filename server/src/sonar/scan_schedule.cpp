@@ -24,7 +24,8 @@ ScanSchedule::ScanSchedule(const MsisConfig& config, double startTime) : config_
     const double perTurn = kTwoPi / config_.step;
     const double whole = std::round(perTurn);
     if (std::abs(perTurn - whole) <= kEps * perTurn) stepsPerTurn_ = static_cast<std::uint64_t>(whole);
-    sectorSteps_ = static_cast<std::uint64_t>(std::floor((config_.sectorStop - config_.sectorStart) / config_.step + kEps));
+    sectorSteps_ =
+        static_cast<std::uint64_t>(std::floor((config_.sectorStop - config_.sectorStart) / config_.step + kEps));
 }
 
 std::uint64_t ScanSchedule::pingsPerScan() const {

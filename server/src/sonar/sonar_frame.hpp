@@ -11,13 +11,13 @@ namespace sonarsim::sonar {
 
 struct SonarFrame {
     std::uint64_t pingNumber = 0;
-    double timestamp = 0.0;    // s, simulation time of transmission
-    Pose sonarPose;            // sonar frame (FLU) in the world (ENU)
-    double soundSpeed = 0.0;   // m/s
-    double frequency = 0.0;    // Hz, carrier
-    double beamWidth = 0.0;    // rad, horizontal width of each beam
-    double aperture = 0.0;     // rad, vertical (true-elevation) aperture
-    double binLength = 0.0;    // m, range extent of each bin
+    double timestamp = 0.0;           // s, simulation time of transmission
+    Pose sonarPose;                   // sonar frame (FLU) in the world (ENU)
+    double soundSpeed = 0.0;          // m/s
+    double frequency = 0.0;           // Hz, carrier
+    double beamWidth = 0.0;           // rad, horizontal width of each beam
+    double aperture = 0.0;            // rad, vertical (true-elevation) aperture
+    double binLength = 0.0;           // m, range extent of each bin
     std::vector<float> beamAzimuths;  // rad, centre of each beam, positive to starboard
     std::vector<float> binRanges;     // m, centre of each bin
     std::vector<float> data;          // beams × bins, beam-major: data[beam * bins + bin]

@@ -31,7 +31,7 @@ namespace sonarsim::sonar {
 
 // Valid ranges of each field; validate() names the field that is out of them.
 struct SssLimits {
-    static constexpr double kMinBeamWidth = deg2rad(0.1);  // as an FLS's narrowest field
+    static constexpr double kMinBeamWidth = deg2rad(0.1);   // as an FLS's narrowest field
     static constexpr double kMaxBeamWidth = deg2rad(90.0);  // one pinhole view
     static constexpr double kMaxTilt = deg2rad(90.0);       // straight down
 };
@@ -45,11 +45,11 @@ struct SssConfig {
     double verticalBeamwidth = deg2rad(50.0);   // rad, −3 dB, across-track (true elevation about the beam axis)
     double tilt = deg2rad(20.0);                // rad, beam axis below the horizontal; positive down
     int bins = 1000;
-    double minRange = 0.0;   // m, slant range
-    double maxRange = 50.0;  // m, slant range
+    double minRange = 0.0;                               // m, slant range
+    double maxRange = 50.0;                              // m, slant range
     double soundSpeed = acoustics::kSoundSpeedSeawater;  // m/s
-    double frequency = 450e3;  // Hz, carrier
-    double maxPingRate = 15.0;  // Hz, cap on the ping rate (as FlsConfig's)
+    double frequency = 450e3;                            // Hz, carrier
+    double maxPingRate = 15.0;                           // Hz, cap on the ping rate (as FlsConfig's)
 
     double binLength() const { return (maxRange - minRange) / bins; }
 };

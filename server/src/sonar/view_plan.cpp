@@ -8,8 +8,7 @@ namespace sonarsim::sonar {
 namespace {
 int pixelsFor(double tanHalf, double pitch) {
     const double n = std::ceil(2.0 * tanHalf / pitch - 1e-9);
-    return static_cast<int>(std::clamp(n, double(ViewPlanRules::kMinPixels),
-                                       double(ViewPlanRules::kMaxPixels)));
+    return static_cast<int>(std::clamp(n, double(ViewPlanRules::kMinPixels), double(ViewPlanRules::kMaxPixels)));
 }
 }  // namespace
 

@@ -5,11 +5,11 @@
 //   sonarsim::Client client(daemon.url());
 #pragma once
 
-#include <sys/types.h>
-
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace sonarsim {
 

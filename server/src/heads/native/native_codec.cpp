@@ -28,25 +28,30 @@ Pose fromMessage(const v1::Pose3& m, const std::string& field) {
     const auto& q = m.orientation();
     for (const double v : {p.x(), p.y(), p.z()})
         if (!std::isfinite(v))
-            throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE, field + ".position: must be finite (got NaN or infinity)");
+            throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE,
+                                 field + ".position: must be finite (got NaN or infinity)");
     for (const double v : {q.w(), q.x(), q.y(), q.z()})
         if (!std::isfinite(v))
             throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE,
                                  field + ".orientation: must be finite (got NaN or infinity)");
     const double norm = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
     if (std::abs(norm - 1.0) > 1e-6)
-        throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE,
-                             field + ".orientation: quaternion norm is " + std::to_string(norm) +
-                                 ", not 1 (send w = 1 for no rotation)");
+        throw InvalidMessage(v1::ERROR_CODE_INVALID_POSE, field + ".orientation: quaternion norm is " +
+                                                              std::to_string(norm) +
+                                                              ", not 1 (send w = 1 for no rotation)");
     return Pose(Vec3(p.x(), p.y(), p.z()), Quat(q.w() / norm, q.x() / norm, q.y() / norm, q.z() / norm));
 }
 
 v1::DataType toMessage(sonar::SampleType type) {
     switch (type) {
-        case sonar::SampleType::F32: return v1::DATA_TYPE_F32;
-        case sonar::SampleType::U16: return v1::DATA_TYPE_U16;
-        case sonar::SampleType::U8: return v1::DATA_TYPE_U8;
-        case sonar::SampleType::F32Db: return v1::DATA_TYPE_F32_DB;
+        case sonar::SampleType::F32:
+            return v1::DATA_TYPE_F32;
+        case sonar::SampleType::U16:
+            return v1::DATA_TYPE_U16;
+        case sonar::SampleType::U8:
+            return v1::DATA_TYPE_U8;
+        case sonar::SampleType::F32Db:
+            return v1::DATA_TYPE_F32_DB;
     }
     return v1::DATA_TYPE_UNSPECIFIED;
 }
@@ -70,7 +75,7 @@ v1::AcousticTerms toMessage(const acoustics::AcousticConfig& a) {
     m.set_water_ph(a.water.pH);
     m.set_tvg(a.tvg == acoustics::Tvg::Off           ? v1::TVG_OFF
               : a.tvg == acoustics::Tvg::Spreading40 ? v1::TVG_40LOG
-                                                      : v1::TVG_20LOG);
+                                                     : v1::TVG_20LOG);
     m.set_beam_pattern(a.beamPattern);
     m.set_side_lobe_floor_db(a.sideLobeFloorDb);
     m.set_pulse_length(a.pulseLength);
@@ -130,9 +135,14 @@ void applyScan(sonar::MsisConfig& m, const sonar::FlsConfig& beam, const v1::Son
     if (u.has_sector_stop()) m.sectorStop = u.sector_stop();
     if (u.has_scan_mode()) {
         switch (u.scan_mode()) {
-            case v1::SCAN_MODE_CONTINUOUS: m.mode = sonar::ScanMode::Continuous; break;
-            case v1::SCAN_MODE_SECTOR: m.mode = sonar::ScanMode::Sector; break;
-            default: invalid("scan_mode: " + std::to_string(int(u.scan_mode())) + " is not continuous or sector");
+            case v1::SCAN_MODE_CONTINUOUS:
+                m.mode = sonar::ScanMode::Continuous;
+                break;
+            case v1::SCAN_MODE_SECTOR:
+                m.mode = sonar::ScanMode::Sector;
+                break;
+            default:
+                invalid("scan_mode: " + std::to_string(int(u.scan_mode())) + " is not continuous or sector");
         }
     }
     if (u.has_motor_step_time()) m.motorStepTime = u.motor_step_time();
@@ -142,9 +152,14 @@ void applyScan(sonar::MsisConfig& m, const sonar::FlsConfig& beam, const v1::Son
 void applyTerms(acoustics::AcousticConfig& a, const v1::AcousticTerms& u) {
     if (u.has_law()) {
         switch (u.law()) {
-            case v1::ECHO_LAW_PHYSICAL: a.law = acoustics::EchoLaw::Physical; break;
-            case v1::ECHO_LAW_CERQUEIRA2016: a.law = acoustics::EchoLaw::Cerqueira2016; break;
-            default: invalid("acoustics.law: " + std::to_string(int(u.law())) + " is not physical or cerqueira2016");
+            case v1::ECHO_LAW_PHYSICAL:
+                a.law = acoustics::EchoLaw::Physical;
+                break;
+            case v1::ECHO_LAW_CERQUEIRA2016:
+                a.law = acoustics::EchoLaw::Cerqueira2016;
+                break;
+            default:
+                invalid("acoustics.law: " + std::to_string(int(u.law())) + " is not physical or cerqueira2016");
         }
     }
     if (u.has_absorption()) a.absorption = u.absorption();
@@ -154,10 +169,17 @@ void applyTerms(acoustics::AcousticConfig& a, const v1::AcousticTerms& u) {
     if (u.has_water_ph()) a.water.pH = u.water_ph();
     if (u.has_tvg()) {
         switch (u.tvg()) {
-            case v1::TVG_OFF: a.tvg = acoustics::Tvg::Off; break;
-            case v1::TVG_20LOG: a.tvg = acoustics::Tvg::Spreading20; break;
-            case v1::TVG_40LOG: a.tvg = acoustics::Tvg::Spreading40; break;
-            default: invalid("acoustics.tvg: " + std::to_string(int(u.tvg())) + " is not off, 20log or 40log");
+            case v1::TVG_OFF:
+                a.tvg = acoustics::Tvg::Off;
+                break;
+            case v1::TVG_20LOG:
+                a.tvg = acoustics::Tvg::Spreading20;
+                break;
+            case v1::TVG_40LOG:
+                a.tvg = acoustics::Tvg::Spreading40;
+                break;
+            default:
+                invalid("acoustics.tvg: " + std::to_string(int(u.tvg())) + " is not off, 20log or 40log");
         }
     }
     if (u.has_beam_pattern()) a.beamPattern = u.beam_pattern();
@@ -192,8 +214,9 @@ sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarCon
     // Counts arrive as uint32; beyond int they would wrap, so they are refused here.
     const auto count = [](std::uint32_t v, const char* field, int max) {
         if (v > std::uint32_t(std::numeric_limits<int>::max()))
-            throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, std::string(field) + ": must be within [1, " +
-                                                                    std::to_string(max) + "], got " + std::to_string(v));
+            throw InvalidMessage(
+                v1::ERROR_CODE_INVALID_CONFIG,
+                std::string(field) + ": must be within [1, " + std::to_string(max) + "], got " + std::to_string(v));
         return int(v);
     };
     if (u.has_fov()) c.fovHorizontal = u.fov();
@@ -209,10 +232,18 @@ sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarCon
     if (u.has_max_ping_rate()) c.maxPingRate = u.max_ping_rate();
     if (u.has_dtype()) {
         switch (u.dtype()) {
-            case v1::DATA_TYPE_F32: c.sampleType = sonar::SampleType::F32; break;
-            case v1::DATA_TYPE_U16: c.sampleType = sonar::SampleType::U16; break;
-            case v1::DATA_TYPE_U8: c.sampleType = sonar::SampleType::U8; break;
-            case v1::DATA_TYPE_F32_DB: c.sampleType = sonar::SampleType::F32Db; break;
+            case v1::DATA_TYPE_F32:
+                c.sampleType = sonar::SampleType::F32;
+                break;
+            case v1::DATA_TYPE_U16:
+                c.sampleType = sonar::SampleType::U16;
+                break;
+            case v1::DATA_TYPE_U8:
+                c.sampleType = sonar::SampleType::U8;
+                break;
+            case v1::DATA_TYPE_F32_DB:
+                c.sampleType = sonar::SampleType::F32Db;
+                break;
             default:
                 throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG,
                                      "dtype: " + std::to_string(int(u.dtype())) + " is not f32, u16, u8 or f32_db");

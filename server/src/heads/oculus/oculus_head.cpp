@@ -173,8 +173,8 @@ std::string OculusHead::answer(const Ping& p, const sonar::SonarFrame& frame) co
     // Beam-major energy to rows of beams, nearest row first: the codes are
     // turned, 1 or 2 bytes each, not the floats.
     const std::size_t beams = frame.beams(), bins = frame.bins();
-    const std::string codes = sonar::encodeSamples(
-        frame.data, wide ? sonar::SampleType::U16 : sonar::SampleType::U8, fan.dbMin, fan.dbMax);
+    const std::string codes =
+        sonar::encodeSamples(frame.data, wide ? sonar::SampleType::U16 : sonar::SampleType::U8, fan.dbMin, fan.dbMax);
     m.samples.resize(codes.size());
     // A loop for each code size, so that each copy is a load and a store, not a call.
     const auto turn = [&](auto code) {
@@ -183,8 +183,10 @@ std::string OculusHead::answer(const Ping& p, const sonar::SonarFrame& frame) co
                 std::memcpy(&m.samples[(k * beams + b) * sizeof code], &codes[(b * bins + k) * sizeof code],
                             sizeof code);
     };
-    if (wide) turn(std::uint16_t{});
-    else turn(std::uint8_t{});
+    if (wide)
+        turn(std::uint16_t{});
+    else
+        turn(std::uint8_t{});
     if (p.applied.flags & flag::SendGain) m.rowGains = p.rowGains;
     return m.encode();
 }

@@ -72,8 +72,8 @@ class OculusHead final : public DeviceHead {
 public:
     // Hz for pingRate 0-4 (Oculus.h PingRateType); 5 is standby.
     static constexpr std::array<double, 5> kPingRateHz{10.0, 15.0, 40.0, 5.0, 2.0};
-    static constexpr double kMinRange = 0.1;        // m; a choice
-    static constexpr double kRangeStep = 0.005;     // m between rows, down to kMaxRanges of them
+    static constexpr double kMinRange = 0.1;     // m; a choice
+    static constexpr double kRangeStep = 0.005;  // m between rows, down to kMaxRanges of them
     static constexpr int kMaxRanges = 1000;
     static constexpr double kGainDbPerPercent = 0.4;
     // The longest payload a host message may claim: a SimpleFire v2 has 73
@@ -105,8 +105,8 @@ private:
     };
     struct Ping {
         Version version;
-        std::uint16_t host;     // the fire's srcDeviceId, the answer's dstDeviceId
-        FireSettings applied;   // the fire as applied, echoed in each answer
+        std::uint16_t host;    // the fire's srcDeviceId, the answer's dstDeviceId
+        FireSettings applied;  // the fire as applied, echoed in each answer
         Demand demand;
         PingOrder order;
         std::vector<float> rowGains;  // G_r of each row
@@ -122,7 +122,7 @@ private:
     Parser parser_{kMaxHostPayload};
     std::optional<Ping> ping_;  // set while pinging; an order of it is always out
     std::uint32_t pingId_ = 0;
-    double clock_ = 0.0;        // s, the nominal start of the next ping
+    double clock_ = 0.0;  // s, the nominal start of the next ping
     std::uint64_t refused_ = 0, ignored_ = 0;
 };
 

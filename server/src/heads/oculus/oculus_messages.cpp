@@ -1,10 +1,10 @@
 #include "heads/oculus/oculus_messages.hpp"
 
-#include "heads/little_endian.hpp"
-
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+#include "heads/little_endian.hpp"
 
 namespace sonarsim::heads::oculus {
 
@@ -76,7 +76,8 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 }  // namespace
 
 bool isKnownMessage(std::uint16_t msgId) {
-    for (const std::uint16_t known : {id::SimpleFire, id::PingResult, id::SimplePingResult, id::UserConfig, id::Logs, id::Dummy})
+    for (const std::uint16_t known :
+         {id::SimpleFire, id::PingResult, id::SimplePingResult, id::UserConfig, id::Logs, id::Dummy})
         if (msgId == known) return true;
     return false;
 }
@@ -89,8 +90,15 @@ bool FireSettings::operator==(const FireSettings& o) const {
 }
 
 std::string Header::encode() const {
-    return Writer().u16(oculusId).u16(srcDeviceId).u16(dstDeviceId).u16(msgId).u16(msgVersion).u32(payloadSize)
-        .u16(spare2).out;
+    return Writer()
+        .u16(oculusId)
+        .u16(srcDeviceId)
+        .u16(dstDeviceId)
+        .u16(msgId)
+        .u16(msgVersion)
+        .u32(payloadSize)
+        .u16(spare2)
+        .out;
 }
 
 Header Header::decode(const std::string& message) {
@@ -130,8 +138,9 @@ SimpleFire SimpleFire::decode(const std::string& message) {
 std::string SimplePingResult::encode() const {
     const std::size_t bytes = bytesPerSample();
     const bool gains = (fire.flags & flag::SendGain) != 0;
-    if (dataSize > 1) throw std::invalid_argument("simple_ping_result: dataSize " + std::to_string(dataSize) +
-                                                  " is not sent (8- or 16-bit only)");
+    if (dataSize > 1)
+        throw std::invalid_argument("simple_ping_result: dataSize " + std::to_string(dataSize) +
+                                    " is not sent (8- or 16-bit only)");
     if (bearings.size() != nBeams)
         throw std::invalid_argument("simple_ping_result: " + std::to_string(bearings.size()) + " bearings for " +
                                     std::to_string(nBeams) + " beams");
@@ -212,8 +221,8 @@ SimplePingResult SimplePingResult::decode(const std::string& message) {
     const std::size_t rowBytes = p.nBeams * p.bytesPerSample() + (gains ? 4 : 0);
     const std::size_t bearingsEnd = p.structSize() + 2 * std::size_t(p.nBeams);
     if (p.imageSize != p.nRanges * rowBytes)
-        layout(std::string(name) + ": imageSize " + std::to_string(p.imageSize) + " is not nRanges · row = " +
-               std::to_string(p.nRanges * rowBytes));
+        layout(std::string(name) + ": imageSize " + std::to_string(p.imageSize) +
+               " is not nRanges · row = " + std::to_string(p.nRanges * rowBytes));
     if (p.imageOffset < bearingsEnd)
         layout(std::string(name) + ": imageOffset " + std::to_string(p.imageOffset) +
                " is inside the bearings, which end at " + std::to_string(bearingsEnd));

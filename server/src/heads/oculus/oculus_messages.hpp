@@ -61,7 +61,8 @@ public:
 };
 
 // SimpleFire and SimplePingResult come in two layouts, told apart by the
-// header's msgVersion: 2 is v2, anything else v1 (liboculus sends 0).
+// header's msgVersion: 2 is v2, anything else v1 (older clients send 0;
+// liboculus sends v2 by default, docs/device-protocols.md §2.3).
 enum class Version { V1 = 1, V2 = 2 };
 
 struct Header {
@@ -85,11 +86,11 @@ struct FireSettings {
     std::uint8_t pingRate = 0;    // ping_rate::*
     std::uint8_t networkSpeed = 0xFF;
     std::uint8_t gammaCorrection = 0;
-    std::uint8_t flags = 0;       // flag::*
-    double range = 0.0;           // m, or % of the mode's maximum (v2 calls it rangePercent)
+    std::uint8_t flags = 0;  // flag::*
+    double range = 0.0;      // m, or % of the mode's maximum (v2 calls it rangePercent)
     double gainPercent = 0.0;
-    double speedOfSound = 0.0;    // m/s; 0: computed from the salinity
-    double salinity = 0.0;        // ppt
+    double speedOfSound = 0.0;  // m/s; 0: computed from the salinity
+    double salinity = 0.0;      // ppt
     std::uint32_t extFlags = 0;
     std::array<std::uint32_t, 8> reserved{};
 
@@ -120,16 +121,16 @@ struct SimplePingResult {
     FireSettings fire;
     std::uint32_t pingId = 0;
     std::uint32_t status = 0;
-    double frequency = 0.0;    // Hz
-    double temperature = 0.0;  // °C
-    double pressure = 0.0;     // bar
+    double frequency = 0.0;                         // Hz
+    double temperature = 0.0;                       // °C
+    double pressure = 0.0;                          // bar
     double heading = 0.0, pitch = 0.0, roll = 0.0;  // degrees; v2 only
-    double speedOfSoundUsed = 0.0;  // m/s
+    double speedOfSoundUsed = 0.0;                  // m/s
     // v2: an f64, s since power-up; v1: a u32 (its unit unstated in
     // Oculus.h), so encode() sends it rounded to a whole number.
     double pingStartTime = 0.0;
-    std::uint8_t dataSize = 0;      // 0 8-bit, 1 16-bit
-    double rangeResolution = 0.0;   // m per row
+    std::uint8_t dataSize = 0;     // 0 8-bit, 1 16-bit
+    double rangeResolution = 0.0;  // m per row
     std::uint16_t nRanges = 0, nBeams = 0;
     std::array<std::uint32_t, 4> spare{};  // v2 only
     std::vector<std::int16_t> bearings;    // 0.01° each, nBeams of them
@@ -155,11 +156,11 @@ struct SimplePingResult {
 struct StatusMessage {
     Header head;
     std::uint32_t deviceId = 0;
-    std::uint16_t deviceType = 0;  // 1 imaging sonar
-    std::uint16_t partNumber = 0;  // OculusPartNumberType
-    std::uint32_t status = 0;      // bits 0-2 master status; 3 = MainRun
+    std::uint16_t deviceType = 0;                // 1 imaging sonar
+    std::uint16_t partNumber = 0;                // OculusPartNumberType
+    std::uint32_t status = 0;                    // bits 0-2 master status; 3 = MainRun
     std::array<std::uint32_t, 6> versionInfo{};  // fwVersion0, fwDate0, fwVersion1, fwDate1, fwVersion2, fwDate2
-    std::array<std::uint8_t, 4> ipAddr{};   // in network order: a.b.c.d is {a, b, c, d}
+    std::array<std::uint8_t, 4> ipAddr{};        // in network order: a.b.c.d is {a, b, c, d}
     std::array<std::uint8_t, 4> ipMask{};
     std::array<std::uint8_t, 4> connectedIpAddr{};
     std::array<std::uint8_t, 6> macAddr{};
@@ -198,7 +199,7 @@ private:
 
     std::size_t maxPayload_;
     std::string buffer_;
-    std::size_t at_ = 0;    // bytes of buffer_ already consumed
+    std::size_t at_ = 0;               // bytes of buffer_ already consumed
     std::optional<std::size_t> last_;  // where the message next() returned last began
     Counters counters_;
 };

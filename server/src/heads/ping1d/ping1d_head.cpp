@@ -13,17 +13,16 @@ namespace sonarsim::heads::ping1d {
 namespace {
 
 // Auto range, from ping-firmware-oss config.h (AUTO_RANGE_*).
-constexpr std::uint32_t kSweepEnd = 70000;    // mm
-constexpr std::uint32_t kSweepStep = 20000;   // mm
-constexpr unsigned kLockConfidence = 50;      // %
-constexpr double kTargetAt = 0.7;             // of scan_length
-constexpr double kBoundaryDelta = 0.2;        // of scan_length, around the distance
+constexpr std::uint32_t kSweepEnd = 70000;   // mm
+constexpr std::uint32_t kSweepStep = 20000;  // mm
+constexpr unsigned kLockConfidence = 50;     // %
+constexpr double kTargetAt = 0.7;            // of scan_length
+constexpr double kBoundaryDelta = 0.2;       // of scan_length, around the distance
 // Transmit duration, from ping-firmware-oss (sonar.cpp transmitRepetitionCounter,
 // config.h): whole drive cycles spanning 4.8 % of the scan's far end, at least 3.
 constexpr double kPulseResolution = 0.048;
 constexpr double kMinPulseCycles = 3.0;
 constexpr std::uint8_t kFirmwareType = 1, kFirmwareModel = 1;  // firmware_version: echosounder, Ping1D
-
 
 bool isMeasurement(std::uint16_t messageId) {
     return messageId == id::DistanceSimple || messageId == id::Distance || messageId == id::Profile;
@@ -107,8 +106,8 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
         case id::SetRange: {
             const auto r = SetRange::decode(m.payload);
             checkRange("set_range", "scan_length", r.scanLength, kMinScanLength, maxRange_);
-            checkRange("set_range", "scan_start + scan_length", std::uint64_t(r.scanStart) + r.scanLength, kMinScanLength,
-                  maxRange_);
+            checkRange("set_range", "scan_start + scan_length", std::uint64_t(r.scanStart) + r.scanLength,
+                       kMinScanLength, maxRange_);
             settings_.scanStart = r.scanStart;
             settings_.scanLength = r.scanLength;
             changed();
@@ -118,7 +117,7 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
             const auto v = SetSpeedOfSound::decode(m.payload).value;
             // What water the renderer takes (sonar::validate); 343 m/s of air is not among it.
             checkRange("set_speed_of_sound", "speed_of_sound", v, std::uint64_t(acoustics::kMinSoundSpeed * 1000.0),
-                  std::uint64_t(acoustics::kMaxSoundSpeed * 1000.0));
+                       std::uint64_t(acoustics::kMaxSoundSpeed * 1000.0));
             settings_.speedOfSound = v;
             changed();
             return ack();
@@ -186,7 +185,8 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
 void Ping1DHead::request(std::uint16_t requested, Reaction& out) {
     const Settings& s = settings_;
     switch (requested) {
-        case id::ProtocolVersion: return out.messages.push_back(reply(requested, ProtocolVersion{1, 0, 0}.encode()));
+        case id::ProtocolVersion:
+            return out.messages.push_back(reply(requested, ProtocolVersion{1, 0, 0}.encode()));
         case id::DeviceInformation: {
             const DeviceInformation info{kDeviceType, kDeviceRevision, std::uint8_t(kFirmwareMajor),
                                          std::uint8_t(kFirmwareMinor), 0};
@@ -196,13 +196,20 @@ void Ping1DHead::request(std::uint16_t requested, Reaction& out) {
             const FirmwareVersion fw{kFirmwareType, kFirmwareModel, kFirmwareMajor, kFirmwareMinor};
             return out.messages.push_back(reply(requested, fw.encode()));
         }
-        case id::DeviceId: return out.messages.push_back(reply(requested, DeviceId{deviceId_}.encode()));
-        case id::Voltage5: return out.messages.push_back(reply(requested, Voltage5{kVoltage5}.encode()));
-        case id::SpeedOfSound: return out.messages.push_back(reply(requested, SpeedOfSound{s.speedOfSound}.encode()));
-        case id::Range: return out.messages.push_back(reply(requested, Range{s.scanStart, s.scanLength}.encode()));
-        case id::ModeAuto: return out.messages.push_back(reply(requested, ModeAuto{s.modeAuto}.encode()));
-        case id::PingInterval: return out.messages.push_back(reply(requested, PingInterval{s.pingInterval}.encode()));
-        case id::GainSetting: return out.messages.push_back(reply(requested, GainSetting{s.gainSetting}.encode()));
+        case id::DeviceId:
+            return out.messages.push_back(reply(requested, DeviceId{deviceId_}.encode()));
+        case id::Voltage5:
+            return out.messages.push_back(reply(requested, Voltage5{kVoltage5}.encode()));
+        case id::SpeedOfSound:
+            return out.messages.push_back(reply(requested, SpeedOfSound{s.speedOfSound}.encode()));
+        case id::Range:
+            return out.messages.push_back(reply(requested, Range{s.scanStart, s.scanLength}.encode()));
+        case id::ModeAuto:
+            return out.messages.push_back(reply(requested, ModeAuto{s.modeAuto}.encode()));
+        case id::PingInterval:
+            return out.messages.push_back(reply(requested, PingInterval{s.pingInterval}.encode()));
+        case id::GainSetting:
+            return out.messages.push_back(reply(requested, GainSetting{s.gainSetting}.encode()));
         case id::TransmitDuration:
             return out.messages.push_back(reply(requested, TransmitDuration{transmitDuration(s)}.encode()));
         case id::GeneralInfo: {
@@ -213,8 +220,10 @@ void Ping1DHead::request(std::uint16_t requested, Reaction& out) {
             return out.messages.push_back(reply(requested, ProcessorTemperature{kProcessorTemperature}.encode()));
         case id::PcbTemperature:
             return out.messages.push_back(reply(requested, PcbTemperature{kPcbTemperature}.encode()));
-        case id::PingEnable: return out.messages.push_back(reply(requested, PingEnable{s.pingEnabled}.encode()));
-        default: break;  // distance_simple, distance or profile: a measurement
+        case id::PingEnable:
+            return out.messages.push_back(reply(requested, PingEnable{s.pingEnabled}.encode()));
+        default:
+            break;  // distance_simple, distance or profile: a measurement
     }
     if (!settings_.pingEnabled) return out.messages.push_back(measurementReply(requested));
     if (std::find(requested_.begin(), requested_.end(), requested) == requested_.end()) requested_.push_back(requested);
@@ -284,7 +293,8 @@ std::string Ping1DHead::measurementReply(std::uint16_t messageId) const {
     switch (messageId) {
         case id::DistanceSimple:
             return reply(messageId, DistanceSimple{f.distance, std::uint8_t(f.confidence)}.encode());
-        case id::Distance: return reply(messageId, Distance{f}.encode());
+        case id::Distance:
+            return reply(messageId, Distance{f}.encode());
         default: {
             const Profile p{f, last_.profile.empty() ? std::string(kProfilePoints, '\0') : last_.profile};
             return reply(messageId, p.encode());

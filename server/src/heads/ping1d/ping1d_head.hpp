@@ -22,13 +22,13 @@ constexpr std::uint32_t kAutoRangeStart = 5000;  // mm
 
 // What the host can set, in the wire's units, at their power-on values.
 struct Settings {
-    std::uint32_t speedOfSound = 1500000;  // mm/s; the beam's sound speed at power-on
-    std::uint32_t scanStart = 0;           // mm from the transducer (ping-firmware-oss sonar.h)
+    std::uint32_t speedOfSound = 1500000;        // mm/s; the beam's sound speed at power-on
+    std::uint32_t scanStart = 0;                 // mm from the transducer (ping-firmware-oss sonar.h)
     std::uint32_t scanLength = kAutoRangeStart;  // mm
-    bool modeAuto = true;                  // "ENABLED is the recommended default" (ping-viewer docs)
-    std::uint16_t pingInterval = 100;      // ms between a stream's pings at least (ping1d-simulation.py)
-    std::uint8_t gainSetting = 6;          // index into Ping1DHead::kGains (ping-firmware-oss sonar.h)
-    bool pingEnabled = true;               // (ping-firmware-oss sonar.h)
+    bool modeAuto = true;                        // "ENABLED is the recommended default" (ping-viewer docs)
+    std::uint16_t pingInterval = 100;            // ms between a stream's pings at least (ping1d-simulation.py)
+    std::uint8_t gainSetting = 6;                // index into Ping1DHead::kGains (ping-firmware-oss sonar.h)
+    bool pingEnabled = true;                     // (ping-firmware-oss sonar.h)
 };
 
 // Every reply comes from the device id (1, or as set_device_id set it) to host 0. Requests are the
@@ -60,7 +60,7 @@ public:
     static constexpr std::uint8_t kDeviceId = 1;  // replies' src (docs/device-protocols.md §1.8)
     // Static readings: the nominal 5 V rail ("The 5V rail voltage", ping1d.json)
     // and the centres of brping's ping1d-simulation.py temperatures.
-    static constexpr std::uint16_t kVoltage5 = 5000;               // mV
+    static constexpr std::uint16_t kVoltage5 = 5000;              // mV
     static constexpr std::uint16_t kProcessorTemperature = 3400;  // cC
     static constexpr std::uint16_t kPcbTemperature = 3870;        // cC
     // gain_setting's receiver gains, index 0-6 (ping1d.json).

@@ -12,8 +12,13 @@ using ping::Reader;
 using ping::Writer;
 
 Writer& writeDistance(Writer& w, const DistanceFields& d) {
-    return w.u32(d.distance).u16(d.confidence).u16(d.transmitDuration).u32(d.pingNumber).u32(d.scanStart)
-        .u32(d.scanLength).u32(d.gainSetting);
+    return w.u32(d.distance)
+        .u16(d.confidence)
+        .u16(d.transmitDuration)
+        .u32(d.pingNumber)
+        .u32(d.scanStart)
+        .u32(d.scanLength)
+        .u32(d.gainSetting);
 }
 
 void readDistance(Reader& r, DistanceFields& d) {
@@ -30,40 +35,74 @@ void readDistance(Reader& r, DistanceFields& d) {
 
 const char* messageName(std::uint16_t messageId) {
     switch (messageId) {
-        case id::Ack: return "ack";
-        case id::Nack: return "nack";
-        case id::AsciiText: return "ascii_text";
-        case id::DeviceInformation: return "device_information";
-        case id::ProtocolVersion: return "protocol_version";
-        case id::GeneralRequest: return "general_request";
-        case id::SetDeviceIdCommon: return "set_device_id";
-        case id::SetDeviceId: return "set_device_id";
-        case id::SetRange: return "set_range";
-        case id::SetSpeedOfSound: return "set_speed_of_sound";
-        case id::SetModeAuto: return "set_mode_auto";
-        case id::SetPingInterval: return "set_ping_interval";
-        case id::SetGainSetting: return "set_gain_setting";
-        case id::SetPingEnable: return "set_ping_enable";
-        case id::GotoBootloader: return "goto_bootloader";
-        case id::FirmwareVersion: return "firmware_version";
-        case id::DeviceId: return "device_id";
-        case id::Voltage5: return "voltage_5";
-        case id::SpeedOfSound: return "speed_of_sound";
-        case id::Range: return "range";
-        case id::ModeAuto: return "mode_auto";
-        case id::PingInterval: return "ping_interval";
-        case id::GainSetting: return "gain_setting";
-        case id::TransmitDuration: return "transmit_duration";
-        case id::GeneralInfo: return "general_info";
-        case id::DistanceSimple: return "distance_simple";
-        case id::Distance: return "distance";
-        case id::ProcessorTemperature: return "processor_temperature";
-        case id::PcbTemperature: return "pcb_temperature";
-        case id::PingEnable: return "ping_enable";
-        case id::Profile: return "profile";
-        case id::ContinuousStart: return "continuous_start";
-        case id::ContinuousStop: return "continuous_stop";
-        default: return "";
+        case id::Ack:
+            return "ack";
+        case id::Nack:
+            return "nack";
+        case id::AsciiText:
+            return "ascii_text";
+        case id::DeviceInformation:
+            return "device_information";
+        case id::ProtocolVersion:
+            return "protocol_version";
+        case id::GeneralRequest:
+            return "general_request";
+        case id::SetDeviceIdCommon:
+            return "set_device_id";
+        case id::SetDeviceId:
+            return "set_device_id";
+        case id::SetRange:
+            return "set_range";
+        case id::SetSpeedOfSound:
+            return "set_speed_of_sound";
+        case id::SetModeAuto:
+            return "set_mode_auto";
+        case id::SetPingInterval:
+            return "set_ping_interval";
+        case id::SetGainSetting:
+            return "set_gain_setting";
+        case id::SetPingEnable:
+            return "set_ping_enable";
+        case id::GotoBootloader:
+            return "goto_bootloader";
+        case id::FirmwareVersion:
+            return "firmware_version";
+        case id::DeviceId:
+            return "device_id";
+        case id::Voltage5:
+            return "voltage_5";
+        case id::SpeedOfSound:
+            return "speed_of_sound";
+        case id::Range:
+            return "range";
+        case id::ModeAuto:
+            return "mode_auto";
+        case id::PingInterval:
+            return "ping_interval";
+        case id::GainSetting:
+            return "gain_setting";
+        case id::TransmitDuration:
+            return "transmit_duration";
+        case id::GeneralInfo:
+            return "general_info";
+        case id::DistanceSimple:
+            return "distance_simple";
+        case id::Distance:
+            return "distance";
+        case id::ProcessorTemperature:
+            return "processor_temperature";
+        case id::PcbTemperature:
+            return "pcb_temperature";
+        case id::PingEnable:
+            return "ping_enable";
+        case id::Profile:
+            return "profile";
+        case id::ContinuousStart:
+            return "continuous_start";
+        case id::ContinuousStop:
+            return "continuous_stop";
+        default:
+            return "";
     }
 }
 
@@ -88,8 +127,14 @@ FirmwareVersion FirmwareVersion::decode(const std::string& payload) {
 }
 
 std::string GeneralInfo::encode() const {
-    return Writer().u16(firmwareVersionMajor).u16(firmwareVersionMinor).u16(voltage5).u16(pingInterval)
-        .u8(gainSetting).u8(modeAuto).out;
+    return Writer()
+        .u16(firmwareVersionMajor)
+        .u16(firmwareVersionMinor)
+        .u16(voltage5)
+        .u16(pingInterval)
+        .u8(gainSetting)
+        .u8(modeAuto)
+        .out;
 }
 
 GeneralInfo GeneralInfo::decode(const std::string& payload) {

@@ -72,36 +72,42 @@ struct OneField {
 
     std::string encode() const {
         ping::Writer w;
-        if constexpr (sizeof(T) == 1) w.u8(value);
-        else if constexpr (sizeof(T) == 2) w.u16(value);
-        else w.u32(value);
+        if constexpr (sizeof(T) == 1)
+            w.u8(value);
+        else if constexpr (sizeof(T) == 2)
+            w.u16(value);
+        else
+            w.u32(value);
         return w.out;
     }
     static OneField decode(const std::string& payload) {
         ping::expectLength(messageName(Id), payload, sizeof(T));
         ping::Reader r{payload};
-        if constexpr (sizeof(T) == 1) return {r.u8()};
-        else if constexpr (sizeof(T) == 2) return {r.u16()};
-        else return {r.u32()};
+        if constexpr (sizeof(T) == 1)
+            return {r.u8()};
+        else if constexpr (sizeof(T) == 2)
+            return {r.u16()};
+        else
+            return {r.u32()};
     }
 };
 
-using SetDeviceId = OneField<id::SetDeviceId, std::uint8_t>;          // 0-254
+using SetDeviceId = OneField<id::SetDeviceId, std::uint8_t>;  // 0-254
 using SetDeviceIdCommon = OneField<id::SetDeviceIdCommon, std::uint8_t>;
 using SetSpeedOfSound = OneField<id::SetSpeedOfSound, std::uint32_t>;  // mm/s
-using SetModeAuto = OneField<id::SetModeAuto, std::uint8_t>;          // 0 manual, 1 auto
+using SetModeAuto = OneField<id::SetModeAuto, std::uint8_t>;           // 0 manual, 1 auto
 using SetPingInterval = OneField<id::SetPingInterval, std::uint16_t>;  // ms
-using SetGainSetting = OneField<id::SetGainSetting, std::uint8_t>;    // index 0-6
-using SetPingEnable = OneField<id::SetPingEnable, std::uint8_t>;      // 0/1
+using SetGainSetting = OneField<id::SetGainSetting, std::uint8_t>;     // index 0-6
+using SetPingEnable = OneField<id::SetPingEnable, std::uint8_t>;       // 0/1
 using ContinuousStart = OneField<id::ContinuousStart, std::uint16_t>;  // the id to stream
 using ContinuousStop = OneField<id::ContinuousStop, std::uint16_t>;
 using DeviceId = OneField<id::DeviceId, std::uint8_t>;
-using Voltage5 = OneField<id::Voltage5, std::uint16_t>;               // mV
-using SpeedOfSound = OneField<id::SpeedOfSound, std::uint32_t>;       // mm/s
+using Voltage5 = OneField<id::Voltage5, std::uint16_t>;          // mV
+using SpeedOfSound = OneField<id::SpeedOfSound, std::uint32_t>;  // mm/s
 using ModeAuto = OneField<id::ModeAuto, std::uint8_t>;
-using PingInterval = OneField<id::PingInterval, std::uint16_t>;       // ms
-using GainSetting = OneField<id::GainSetting, std::uint32_t>;         // u32 here, u8 in set_gain_setting
-using TransmitDuration = OneField<id::TransmitDuration, std::uint16_t>;  // µs
+using PingInterval = OneField<id::PingInterval, std::uint16_t>;                  // ms
+using GainSetting = OneField<id::GainSetting, std::uint32_t>;                    // u32 here, u8 in set_gain_setting
+using TransmitDuration = OneField<id::TransmitDuration, std::uint16_t>;          // µs
 using ProcessorTemperature = OneField<id::ProcessorTemperature, std::uint16_t>;  // cC (0.01 °C)
 using PcbTemperature = OneField<id::PcbTemperature, std::uint16_t>;              // cC
 using PingEnable = OneField<id::PingEnable, std::uint8_t>;
@@ -158,10 +164,10 @@ struct DistanceSimple {
 
 // The fields distance and profile share, in this order.
 struct DistanceFields {
-    std::uint32_t distance = 0;           // mm
-    std::uint16_t confidence = 0;         // %
-    std::uint16_t transmitDuration = 0;   // µs
-    std::uint32_t pingNumber = 0;         // pings since boot
+    std::uint32_t distance = 0;                   // mm
+    std::uint16_t confidence = 0;                 // %
+    std::uint16_t transmitDuration = 0;           // µs
+    std::uint32_t pingNumber = 0;                 // pings since boot
     std::uint32_t scanStart = 0, scanLength = 0;  // mm
     std::uint32_t gainSetting = 0;
 };

@@ -11,11 +11,10 @@ namespace sonarsim::heads::ping360 {
 namespace {
 
 constexpr int kGradiansPerTurn = 400;
-constexpr double kTick = 25e-9;  // s, one sample_period unit
+constexpr double kTick = 25e-9;    // s, one sample_period unit
 constexpr std::uint8_t kMode = 1;  // "1 for Ping360", whatever mode the host sent
 constexpr std::uint8_t kDeviceTypePing360 = 2;
 constexpr std::uint8_t kDeviceRevision = 1;
-
 
 // Limits from the spec's field descriptions and ping-viewer's firmware
 // constants (at most 1200 samples, sample_period at least 80 ticks).
@@ -72,14 +71,16 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
         case id::GeneralRequest: {
             const auto r = GeneralRequest::decode(m.payload);
             switch (r.requestedId) {
-                case id::ProtocolVersion: return {{reply(id::ProtocolVersion, ProtocolVersion{1, 0, 0}.encode())}, {}};
+                case id::ProtocolVersion:
+                    return {{reply(id::ProtocolVersion, ProtocolVersion{1, 0, 0}.encode())}, {}};
                 case id::DeviceInformation: {
                     const DeviceInformation info{kDeviceTypePing360, kDeviceRevision, kFirmwareMajor, kFirmwareMinor,
                                                  kFirmwarePatch};
                     return {{reply(id::DeviceInformation, info.encode())}, {}};
                 }
                 // brping's initialize() asks for this before any ping.
-                case id::DeviceData: return {{deviceData(settings_, {})}, {}};
+                case id::DeviceData:
+                    return {{deviceData(settings_, {})}, {}};
                 default:
                     throw Refusal("general_request: cannot send message id " + std::to_string(r.requestedId));
             }
@@ -93,22 +94,22 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
             // The host has taken over: a sweep stops, an unanswered ping is superseded.
             sweep_.reset();
             pending_.reset();
-            settings_ = Settings{t.gainSetting, t.angle, t.transmitDuration, t.samplePeriod, t.transmitFrequency,
-                                 t.numberOfSamples};
+            settings_ = Settings{t.gainSetting,       t.angle,          t.transmitDuration, t.samplePeriod,
+                                 t.transmitFrequency, t.numberOfSamples};
             if (t.transmit == 0) return {{deviceData(settings_, {})}, {}};
             pending_ = Pending{settings_, false};
             return {{}, order(0.0)};
         }
         case id::AutoTransmit: {
             const auto a = AutoTransmit::decode(m.payload);
-            checkCommon("auto_transmit", a.mode, a.gainSetting, a.transmitDuration, a.samplePeriod,
-                        a.transmitFrequency, a.numberOfSamples);
+            checkCommon("auto_transmit", a.mode, a.gainSetting, a.transmitDuration, a.samplePeriod, a.transmitFrequency,
+                        a.numberOfSamples);
             checkRange("auto_transmit", "start_angle", a.startAngle, 0, kGradiansPerTurn - 1);
             checkRange("auto_transmit", "stop_angle", a.stopAngle, 0, kGradiansPerTurn - 1);
             checkRange("auto_transmit", "num_steps", a.numSteps, 1, 10);
             checkRange("auto_transmit", "delay", a.delay, 0, 100);
-            settings_ = Settings{a.gainSetting, a.startAngle, a.transmitDuration, a.samplePeriod, a.transmitFrequency,
-                                 a.numberOfSamples};
+            settings_ = Settings{a.gainSetting,  a.startAngle,        a.transmitDuration,
+                                 a.samplePeriod, a.transmitFrequency, a.numberOfSamples};
             sweep_ = Sweep{a.startAngle, a.stopAngle, a.numSteps, a.delay, +1};
             pending_ = Pending{settings_, true};
             // The device answers with the stream itself, from the first ping on.
@@ -140,7 +141,8 @@ Reaction Ping360Head::handleOrNack(const Message& m) {
         case id::DeviceData:
         case id::AutoDeviceData:
             throw Refusal("message id " + std::to_string(m.id) + " is sent by the device, not to it");
-        default: throw Refusal("unknown message id " + std::to_string(m.id));
+        default:
+            throw Refusal("unknown message id " + std::to_string(m.id));
     }
 }
 
@@ -227,8 +229,8 @@ std::string Ping360Head::nack(std::uint16_t nackedId, const std::string& text) c
 }
 
 std::string Ping360Head::deviceData(const Settings& s, const std::string& data) const {
-    const DeviceData d{kMode,        s.gainSetting,       s.angle, s.transmitDuration, s.samplePeriod,
-                       s.transmitFrequency, s.numberOfSamples, data};
+    const DeviceData d{kMode,          s.gainSetting,       s.angle,           s.transmitDuration,
+                       s.samplePeriod, s.transmitFrequency, s.numberOfSamples, data};
     return reply(id::DeviceData, d.encode());
 }
 

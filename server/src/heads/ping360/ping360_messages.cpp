@@ -34,7 +34,12 @@ std::uint16_t dataLength(const char* name, const std::string& data) {
 // in this order (docs/device-protocols.md §1.3).
 template <typename M>
 Writer& writeSettings(Writer& w, const M& m) {
-    return w.u8(m.mode).u8(m.gainSetting).u16(m.angle).u16(m.transmitDuration).u16(m.samplePeriod).u16(m.transmitFrequency);
+    return w.u8(m.mode)
+        .u8(m.gainSetting)
+        .u16(m.angle)
+        .u16(m.transmitDuration)
+        .u16(m.samplePeriod)
+        .u16(m.transmitFrequency);
 }
 
 template <typename M>
