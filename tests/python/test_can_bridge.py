@@ -88,6 +88,7 @@ def name_fields(name):
         "manufacturer": bits(21, 11),
         "instance": bits(32, 8),
         "function": bits(40, 8),
+        "spare": bits(48, 1),
         "class": bits(49, 7),
         "system": bits(56, 4),
         "industry": bits(60, 3),
@@ -187,6 +188,7 @@ def test_the_name_says_a_marine_bottom_depth_sounder(tmp_path):
     assert (f["class"], f["function"]) == (60, 130)  # Navigation, Bottom Depth (NMEA 2000 App. B.6)
     assert f["industry"] == 4 and f["aac"] == 1  # Marine; can move to another address
     assert (f["instance"], f["system"]) == (0, 0)
+    assert f["spare"] == 0  # reserved, and sent as 0 (docs/device-protocols.md §5)
     # The unique number is kept: a second start claims with the same NAME.
     again, _ = run_device(tmp_path, 0)
     assert again.own_name == device.own_name
@@ -195,8 +197,10 @@ def test_the_name_says_a_marine_bottom_depth_sounder(tmp_path):
 def test_product_information_is_a_fast_packet_that_nmea2000_reassembles(tmp_path):
     # ISO 11783-5: 1 s of listening, then the claim, which stands after 250 ms unchallenged; the
     # product information follows (3 s leaves a loaded machine room for all of it).
-    _, sent = run_device(tmp_path, 3.0)
+    device, sent = run_device(tmp_path, 3.0)
     assert [m.PGN for m in sent][:2] == [59904, 60928]
+    claim = {f.id: f.value for f in sent[1].fields}
+    assert claim["spare"] == 0 and claim["uniqueNumber"] == name_fields(device.own_name)["unique"]
     info = next(m for m in sent if m.PGN == 126996)
     frames = encode(info)
     # 134 bytes (canboat: 2 + 2 + 4 × 32 + 1 + 1): frame 0 carries 6 of them after the sequence/frame

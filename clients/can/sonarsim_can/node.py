@@ -82,10 +82,15 @@ def _kept_unique_number(state: Path) -> int | None:
     return n if 0 <= n < 1 << 21 else None  # the NAME's 21 bits
 
 
+# The NAME's reserved bit 48, which real devices send as 0 and nmea2000 sets
+# (docs/device-protocols.md §5).
+NAME_RESERVED_BIT = 1 << 48
+
+
 def make_device(client, *, address: int, state: Path, heartbeat: float) -> N2KDevice:
     """The node on `client`: it claims `address` first (or the address it held last, which it keeps
     with its unique number in the JSON file `state`) and sends a heartbeat every `heartbeat` s."""
-    return N2KDevice(
+    device = N2KDevice(
         client,
         preferred_address=address,
         unique_number=_kept_unique_number(state),
@@ -103,6 +108,10 @@ def make_device(client, *, address: int, state: Path, heartbeat: float) -> N2KDe
         heartbeat_interval=heartbeat,
         persistence_path=state,
     )
+    # The NAME is fixed at construction, and the claimer arbitrates with it: both are redone.
+    device._own_name &= ~NAME_RESERVED_BIT  # pylint: disable=protected-access
+    device._claimer = device._new_claimer()  # pylint: disable=protected-access
+    return device
 
 
 def sending_address(device: N2KDevice) -> int | None:
