@@ -60,7 +60,7 @@ TEST(RunConfig, TheDemoConfigLoads) {
 
 TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     // Ranges are checked after the command line is merged in (by the CLI,
-    // which then names the file; see test_cli.py).
+    // which then names the file; see tests/python/test_sonarsimd_cli.py).
     EXPECT_EQ(yamlError("sonars: [{bins: 0}]\nscene: x.sdf\n"), "sonars[0].bins: must be within [1, 16384], got 0");
     EXPECT_EQ(yamlError("sonars: [{}, {bins: many}]\n").rfind("FILE: sonars[1].bins: expected a whole number", 0), 0u);
     EXPECT_EQ(yamlError("sonars: [{colour: red}]\n"), "FILE: sonars[0].colour: unknown key");
