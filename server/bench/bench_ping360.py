@@ -22,7 +22,7 @@ from brping import Ping360
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES, RANGE, SOUND_SPEED, BAUD = 1200, 10.0, 1500.0, 115200
 SAMPLE_PERIOD = round(2 * RANGE / (SAMPLES * SOUND_SPEED * 25e-9))
-MOTOR_PER_GRADIAN = 2.4 / 400  # s, ping-viewer's 400 gradians in 2.4 s (docs/device-protocols.md §1.3)
+MOTOR_PER_GRADIAN = 2.4 / 400  # s, ping-viewer's 400 gradians in 2.4 s (docs/wire-formats.md §1.3)
 
 
 def run(daemon, timing, pings, workdir):

@@ -39,11 +39,11 @@ SOUND_SPEED = 1500.0
 FLS_HZ = 15.0  # the demo's: min(max_ping_rate 15, c / 2R = 15)
 NMEA_HZ = 5.0
 OCULUS_RANGE = 20.0
-OCULUS_RATE_10HZ = 0  # pingRate code: 10, 15, 40, 5, 2 Hz (docs/device-protocols.md)
+OCULUS_RATE_10HZ = 0  # pingRate code: 10, 15, 40, 5, 2 Hz (docs/wire-formats.md)
 OCULUS_HZ = min(10.0, SOUND_SPEED / (2 * OCULUS_RANGE))
 PING360_SAMPLES = 500
 PING360_RANGE = 10.0
-# range = sample_period · 25 ns · samples · c / 2 (docs/device-protocols.md)
+# range = sample_period · 25 ns · samples · c / 2 (docs/wire-formats.md)
 PING360_SAMPLE_PERIOD = round(2 * PING360_RANGE / (PING360_SAMPLES * SOUND_SPEED * 25e-9))
 PING360_BAUD = 115200
 PING360_MOTOR_S = 2.4 / 400  # a gradian: ping-viewer's 400 gradians in 2.4 s

@@ -327,7 +327,7 @@ double seedBinAt10m(double size, double reflectivity, bool absorption) {
     c.frequency = 300e3;
     c.acoustics.law = acoustics::EchoLaw::Cerqueira2016;
     c.acoustics.absorption = absorption;
-    c.acoustics.water = {25.0, 0.0, 10.0, 8.0};  // the orogen defaults (docs/seed-method.md §5)
+    c.acoustics.water = {25.0, 0.0, 10.0, 8.0};  // the orogen defaults (docs/cerqueira.md §5)
     const std::string plate = "<box><size>0.01 " + std::to_string(size) + " " + std::to_string(size) + "</size></box>";
     const auto r = renderWorld(world(model("plate", "10.055 0 0 0 0 0", plate, reflectivity)), c, sonarAt(0, 0));
     double best = 0;
@@ -343,7 +343,7 @@ TEST(SeedFormula, ABinIsTheMeanSigmoidOfItsPixelsWhateverTheTargetsSize) {
     EXPECT_NEAR(seedBinAt10m(0.4, 0.5, false), 1.0 / (1.0 + std::exp(3.0)), 1e-3);          // 0.04743
     // The seed's defect (e): the mean throws the area away, so a plate of 4× the area is no brighter.
     EXPECT_NEAR(seedBinAt10m(0.2, 1.0, false), seedBinAt10m(0.4, 1.0, false), 2e-4);
-    // Its absorption: Ainslie–McColm at 300 kHz, 25 °C, no salt, pH 8: 0.00201 Np/m (docs/seed-method.md §5),
+    // Its absorption: Ainslie–McColm at 300 kHz, 25 °C, no salt, pH 8: 0.00201 Np/m (docs/cerqueira.md §5),
     // so the intensity at 10.05 m is e^{−2 · 0.00201 · 10.05} = 0.9604.
     const double x = std::exp(-2 * 0.00201 * 10.05);
     EXPECT_NEAR(seedBinAt10m(0.4, 1.0, true), 1.0 / (1.0 + std::exp(-18.0 * (x - 2.0 / 3.0))), 2e-4);

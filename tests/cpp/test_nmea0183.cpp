@@ -1,5 +1,5 @@
 // NMEA 0183 depth sentences and the depth sounder head: the exact strings of
-// docs/device-protocols.md §4.3 (checked against pynmea2 1.19.0 there), checksums
+// docs/wire-formats.md §4.3 (checked against pynmea2 1.19.0 there), checksums
 // XORed independently (Python's functools.reduce over the body), the unit
 // conversions, and the head's stream.
 #include <cmath>
@@ -47,7 +47,7 @@ TEST(Nmea0183Sentences, TheChecksumIsTheXorBetweenDollarAndStar) {
 }
 
 TEST(Nmea0183Sentences, DptIsTheReferenceString) {
-    // docs/device-protocols.md §4.3: str(pynmea2.DPT('SD', 'DPT', ('3.75', '0.50', '100.0'))).
+    // docs/wire-formats.md §4.3: str(pynmea2.DPT('SD', 'DPT', ('3.75', '0.50', '100.0'))).
     EXPECT_EQ(dpt("SD", 3.75, 0.5, 100.0), "$SDDPT,3.75,0.50,100.0*50\r\n");
     EXPECT_EQ(dpt("II", 12.344, -0.3, 50.0), "$IIDPT,12.34,-0.30,50.0*6D\r\n");
 }

@@ -1,5 +1,5 @@
 // The Oculus M-series codec and head: byte layouts built by hand from
-// docs/device-protocols.md §2, the stream parser's resync, and what the head
+// docs/wire-formats.md §2, the stream parser's resync, and what the head
 // pings and answers for each fire.
 #include <cmath>
 #include <cstring>

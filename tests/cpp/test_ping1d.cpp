@@ -1,4 +1,4 @@
-// The Ping1D's messages and head: byte-exact frames from docs/device-protocols.md
+// The Ping1D's messages and head: byte-exact frames from docs/wire-formats.md
 // §1.1/§1.5 (checksums summed by hand), legacy and general requests,
 // measurements from rendered-like frames, the continuous stream, each set_*
 // range check, auto range, and resync after junk.

@@ -1,4 +1,4 @@
-"""The Oculus M-series wire as docs/device-protocols.md §2 gives it, read independently of the daemon's
+"""The Oculus M-series wire as docs/wire-formats.md §2 gives it, read independently of the daemon's
 codec: a SimpleFire to send, and a reading of a SimplePingResult. Used by the head's tests and the
 reliability scenarios."""
 

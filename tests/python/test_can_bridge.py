@@ -1,6 +1,6 @@
 """The CAN bridge (clients/can, sonarsim-can): sonarsim as an NMEA 2000 node.
 
-Codec tests check the bridge's PGNs against the reference's bytes (docs/device-protocols.md §5.3) and
+Codec tests check the bridge's PGNs against the reference's bytes (docs/wire-formats.md §5.3) and
 decode them with PyPI ``nmea2000``; the pose tests check the NED/FRD → ENU/FLU conversion against
 protocol/README.md's matrix formula and hand-worked cases. The bus tests run the real parts: the
 virtual slcan bus (sonarsim-slcan-bus) with the bridge on one pty (python-can's slcan interface)
@@ -106,7 +106,7 @@ def encode(message):
 def test_water_depth_is_the_references_frame():
     frames = encode(node.water_depth(0, 3.75, 0.5, 100.0, source=0x23))
     assert len(frames) == 1
-    # docs/device-protocols.md §5.3: priority 3, PGN 128267, source 0x23.
+    # docs/wire-formats.md §5.3: priority 3, PGN 128267, source 0x23.
     assert frames[0].arbitration_id == 0x0DF50B23 and frames[0].is_extended_id
     assert bytes(frames[0].data) == bytes.fromhex("00 77 01 00 00 F4 01 0A")
     decoded = NMEA2000Decoder().decode(frames[0])
@@ -188,7 +188,7 @@ def test_the_name_says_a_marine_bottom_depth_sounder(tmp_path):
     assert (f["class"], f["function"]) == (60, 130)  # Navigation, Bottom Depth (NMEA 2000 App. B.6)
     assert f["industry"] == 4 and f["aac"] == 1  # Marine; can move to another address
     assert (f["instance"], f["system"]) == (0, 0)
-    assert f["spare"] == 0  # reserved, and sent as 0 (docs/device-protocols.md §5)
+    assert f["spare"] == 0  # reserved, and sent as 0 (docs/wire-formats.md §5)
     # The unique number is kept: a second start claims with the same NAME.
     again, _ = run_device(tmp_path, 0)
     assert again.own_name == device.own_name

@@ -1,6 +1,6 @@
 """An emulated Oculus M750d / M1200d served by the real daemon: its UDP status, SimpleFire v1/v2 in
 and SimplePingResult v1/v2 out over TCP, decoded by this test's own reading of the layouts
-(docs/device-protocols.md §2) and cross-checked with PyPI oculus-python 0.0.2a1 (bps_oculus).
+(docs/wire-formats.md §2) and cross-checked with PyPI oculus-python 0.0.2a1 (bps_oculus).
 
 oculus-python's limits, as installed: `core.unpack_data_entry` reads v2 results only (its v1 path
 raises TypeError: OculusSimpleFireMessage lacks `pack`), reads every image as 8-bit, and, with no

@@ -1,7 +1,7 @@
 """An emulated Ping1D (the Ping Sonar) looking straight down at a flat seabed, driven by the real
 clients, unchanged: bluerobotics-ping 0.1.5 for the full Ping1D API (in a subprocess, its oracle
 folder first on sys.path), and the venv's 0.2.5 for what its message-id collision leaves working
-(docs/device-protocols.md §1.8); the calls the collision breaks are shown to fail in the client.
+(docs/wire-formats.md §1.8); the calls the collision breaks are shown to fail in the client.
 
 The seabed is the plane z = 0; the head is ALTITUDE above it, pitched 90° down (positive pitch is
 nose down in FLU). The echo of a flat bottom seen through a 30° cone begins at the altitude (the
@@ -68,7 +68,7 @@ def connect(transport, altimeter):
 
 
 def frame(message_id, payload=b""):
-    """A Ping protocol frame built by hand (docs/device-protocols.md §1.1)."""
+    """A Ping protocol frame built by hand (docs/wire-formats.md §1.1)."""
     header = b"BR" + len(payload).to_bytes(2, "little") + message_id.to_bytes(2, "little") + b"\0\0"
     body = header + payload
     return body + (sum(body) & 0xFFFF).to_bytes(2, "little")

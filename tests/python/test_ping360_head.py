@@ -20,7 +20,7 @@ HEAD = (0.5, 1.0)  # m, the head in the world (ENU), level, facing +x
 SAMPLES = 500
 RANGE = 10.0  # m
 SOUND_SPEED = 1500.0
-# range = sample_period · 25 ns · samples · c / 2 (docs/device-protocols.md §1.3)
+# range = sample_period · 25 ns · samples · c / 2 (docs/wire-formats.md §1.3)
 SAMPLE_PERIOD = round(2 * RANGE / (SAMPLES * SOUND_SPEED * 25e-9))
 BIN = SAMPLE_PERIOD * 25e-9 * SOUND_SPEED / 2  # m a sample
 BEAM_HALF_WIDTH = math.radians(1.0)  # the Ping360's 2° beam (sonar::ping360Config)
@@ -155,7 +155,7 @@ def test_auto_transmit_streams_a_sector_until_motor_off(ping360):
 
 
 def frame(message_id, payload=b""):
-    """A Ping protocol frame built by hand (docs/device-protocols.md §1.1)."""
+    """A Ping protocol frame built by hand (docs/wire-formats.md §1.1)."""
     header = b"BR" + len(payload).to_bytes(2, "little") + message_id.to_bytes(2, "little") + b"\0\0"
     body = header + payload
     return body + (sum(body) & 0xFFFF).to_bytes(2, "little")
@@ -255,7 +255,7 @@ heads: [{{name: bench, listen: "serial://{name}?baud=921600", timing: fast}}]
     while f"on serial://{name}" not in daemon.output() and time.monotonic() < deadline:
         time.sleep(0.05)
     try:
-        # general_request(protocol_version), the bytes brping sends (docs/device-protocols.md §1.1).
+        # general_request(protocol_version), the bytes brping sends (docs/wire-formats.md §1.1).
         os.write(master, b"UUUU" + bytes.fromhex("42 52 02 00 06 00 00 00 05 00 a1 00"))
         reply = b""
         while len(reply) < 14:

@@ -1,7 +1,7 @@
 """The Ping360 head's hand-written message layouts, checked against brping's
 machine-readable definitions (generated from ping-protocol's JSON).
 
-LAYOUTS restates, from docs/device-protocols.md §1.2-1.3, the
+LAYOUTS restates, from docs/wire-formats.md §1.2-1.3, the
 layout server/src/heads/ping360/ping360_messages.cpp writes and reads. brping
 (bluerobotics-ping 0.2.5) is the oracle: its definitions must agree field
 by field, what it packs must be what the layout gives, and what the layout

@@ -1,4 +1,4 @@
-"""The depth sounder's NMEA 0183 sentences (docs/device-protocols.md §4.3) as water depth readings.
+"""The depth sounder's NMEA 0183 sentences (docs/wire-formats.md §4.3) as water depth readings.
 
 The daemon's ``nmea0183`` head sends one ``$--DBT`` and one ``$--DPT`` a ping. DPT carries all that
 PGN 128267 holds (depth below the transducer, offset, maximum range), so DPT is what counts; from

@@ -31,7 +31,7 @@ PRODUCT_CODE = 1  # a product code is assigned at NMEA certification; this node 
 MODEL_ID = "sonarsim-can"
 
 WATER_DEPTH = 128267
-WATER_DEPTH_PRIORITY = 3  # as in the reference's verified frame (docs/device-protocols.md §5.3)
+WATER_DEPTH_PRIORITY = 3  # as in the reference's verified frame (docs/wire-formats.md §5.3)
 # SIDs tie readings of one instant together; 0-252 (canboat: an unsigned field's top three values
 # are reserved, 255 meaning "not available").
 SID_MODULO = 253
@@ -83,7 +83,7 @@ def _kept_unique_number(state: Path) -> int | None:
 
 
 # The NAME's reserved bit 48, which real devices send as 0 and nmea2000 sets
-# (docs/device-protocols.md §5).
+# (docs/wire-formats.md §5).
 NAME_RESERVED_BIT = 1 << 48
 
 
@@ -123,7 +123,7 @@ def sending_address(device: N2KDevice) -> int | None:
 def water_depth(
     sid: int, depth: float | None, offset: float | None, max_range: float | None, source: int
 ) -> NMEA2000Message:
-    """PGN 128267 Water Depth from `source` (docs/device-protocols.md §5.3): depth below the transducer
+    """PGN 128267 Water Depth from `source` (docs/wire-formats.md §5.3): depth below the transducer
     (m), offset (m, + transducer to waterline, − transducer to keel) and the maximum range (m).
     None, or a value the field cannot hold, is sent as "data not available"."""
     values = {"sid": sid % SID_MODULO, "depth": depth, "offset": offset, "range": max_range}

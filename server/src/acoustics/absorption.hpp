@@ -20,7 +20,7 @@ double francoisGarrisonDbPerKm(double frequency, const Water& water);
 
 // Ainslie & McColm (1998), J. Acoust. Soc. Am. 103(3):1671: the simplified
 // form of the same three terms, in dB/km. The seed's implementation uses it
-// (docs/seed-method.md §5); here it is the cross-check of Francois–Garrison.
+// (docs/cerqueira.md §5); here it is the cross-check of Francois–Garrison.
 double ainslieMcColmDbPerKm(double frequency, const Water& water);
 
 // dB of intensity per metre → nepers of amplitude per metre: α_Np = α_dB · ln 10 / 20.

@@ -1,4 +1,4 @@
-// The seed paper's echo formula (Cerqueira et al. 2017; docs/seed-method.md §2.2
+// The seed paper's echo formula (Cerqueira et al. 2017; docs/cerqueira.md §2.2
 // and §4), kept to compare with the paper. Not physical: a bin is the mean,
 // not the sum, of its pixels, so a target's size does not change its
 // brightness. MODEL.md, "The seed's formula".

@@ -54,7 +54,7 @@ std::vector<acoustics::SurfaceLaw> surfaceLaws(const std::vector<acoustics::Mate
     return laws;
 }
 
-// The seed's absorption: Ainslie–McColm in Np/m (docs/seed-method.md §5), or none.
+// The seed's absorption: Ainslie–McColm in Np/m (docs/cerqueira.md §5), or none.
 double cerqueiraAlpha(const FlsConfig& c) {
     if (!c.acoustics.absorption) return 0.0;
     return acoustics::dbPerMetreToNepersPerMetre(acoustics::ainslieMcColmDbPerKm(c.frequency, c.acoustics.water) /

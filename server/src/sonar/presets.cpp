@@ -8,7 +8,7 @@ namespace sonarsim::sonar {
 
 namespace {
 
-// The seed (Cerqueira et al. 2017; docs/seed-method.md):
+// The seed (Cerqueira et al. 2017; docs/cerqueira.md):
 // - FLS 120° × 20°, 256 beams, 500 bins, 50 m: the paper's FLS experiment (§0);
 // - MSIS: MsisConfig's defaults are already the paper's (§6);
 // - 1497 m/s: Rock base-types' speed of sound, which the decode used (§4);

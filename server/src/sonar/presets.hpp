@@ -24,13 +24,13 @@ FlsConfig presetFls(const std::string& name);
 
 // The Blue Robotics Ping360. Where each number comes from:
 // - step 1 gradian (0.9°): the head angle is in gradians, 0–399
-//   (docs/device-protocols.md §1.3); auto_transmit moves 1–10 grad per ping.
+//   (docs/wire-formats.md §1.3); auto_transmit moves 1–10 grad per ping.
 // - 1200 bins: number_of_samples is 200–1200 (§1.3); ping-viewer uses 1200.
 // - 750 kHz: ping-viewer's default transmit_frequency (firmware boot: 740).
 // - motor 6 ms per gradian: ping-viewer's constant 400 grad / 2400 ms (§1.3).
 // - samples start at the transducer: distance_of_bin_i = i · Δt · c / 2 (§1.3), so min_range 0.
 // - beam 2° × 25° and 50 m range: Blue Robotics' published specification.
-//   They are NOT in docs/device-protocols.md or any reference of this project;
+//   They are NOT in docs/wire-formats.md or any reference of this project;
 //   check them against the datasheet before relying on them.
 MsisConfig ping360Config();
 

@@ -1,6 +1,6 @@
 // NMEA 0183 depth sentences, as an echo sounder sends them: DBT (depth below
 // transducer) and DPT (depth, with the transducer's offset). Pure builders.
-// Layouts: docs/device-protocols.md §4.3. A sentence is '$', the talker id, the
+// Layouts: docs/wire-formats.md §4.3. A sentence is '$', the talker id, the
 // type, comma-separated fields, '*', two upper-case hex digits of the XOR of
 // every character between '$' and '*', and CR LF.
 #pragma once

@@ -3,7 +3,7 @@
 // SimplePingResult of each rendered frame. Pure: the daemon owns the TCP
 // connection, the clock and the renderer (one head per connection).
 //
-// What a fire does (docs/device-protocols.md §2.3):
+// What a fire does (docs/wire-formats.md §2.3):
 // - Nothing is sent until a fire comes. A fire whose pingRate is 0-4
 //   (10, 15, 40, 5, 2 Hz, Oculus.h) starts pinging, or changes what is
 //   pinged; pingRate 5 (standby) stops. A repeated fire that asks for the

@@ -1,7 +1,7 @@
 // The Blueprint Subsea Oculus M-series wire messages: the 16-byte header,
 // SimpleFire v1/v2 (host → sonar), SimplePingResult v1/v2 (sonar → host)
 // and the UDP OculusStatusMsg; little-endian, packed, at the offsets of
-// docs/device-protocols.md §2 (Oculus.h of Blueprint's SDK, as
+// docs/wire-formats.md §2 (Oculus.h of Blueprint's SDK, as
 // shipped in liboculus). A resynchronising parser frames the TCP stream.
 // Pure: no sockets.
 #pragma once
@@ -62,7 +62,7 @@ public:
 
 // SimpleFire and SimplePingResult come in two layouts, told apart by the
 // header's msgVersion: 2 is v2, anything else v1 (older clients send 0;
-// liboculus sends v2 by default, docs/device-protocols.md §2.3).
+// liboculus sends v2 by default, docs/wire-formats.md §2.3).
 enum class Version { V1 = 1, V2 = 2 };
 
 struct Header {

@@ -23,7 +23,7 @@ constexpr std::uint8_t kHighFrequency = 2;
 Model parseModel(const std::string& name);
 // "M750d", "M1200d": the name in log lines.
 const char* modelName(Model model);
-// OculusPartNumberType (Oculus.h, docs/device-protocols.md §2.5): 1032 and 1042.
+// OculusPartNumberType (Oculus.h, docs/wire-formats.md §2.5): 1032 and 1042.
 std::uint16_t partNumber(Model model);
 // The head's fan in masterMode `mode` (kLowFrequency or kHighFrequency):
 // the oculus_<model>_lf/_hf preset (sonar/presets.cpp cites each value).

@@ -1,5 +1,5 @@
 // The status datagram an Oculus broadcasts about once a second on UDP
-// 52102, by which clients find it (docs/device-protocols.md §2.1, §2.5).
+// 52102, by which clients find it (docs/wire-formats.md §2.1, §2.5).
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 // The Blue Robotics Ping protocol, shared by the Ping360 and the Ping1D:
 // framing, a resynchronising parser and the common messages (ids 1-999).
 // Each device's own messages live with its head. Pure: no sockets.
-// Layouts and ids: docs/device-protocols.md §1.
+// Layouts and ids: docs/wire-formats.md §1.
 #pragma once
 
 #include <cstddef>

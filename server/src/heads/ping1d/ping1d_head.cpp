@@ -177,7 +177,7 @@ void Ping1DHead::handleOrNack(const Message& m, Reaction& out) {
     }
     const char* name = messageName(m.id);
     if (*name == '\0') throw Refusal("unknown message id " + std::to_string(m.id));
-    // What is left is a get id: the legacy request has no payload (docs/device-protocols.md §1.5).
+    // What is left is a get id: the legacy request has no payload (docs/wire-formats.md §1.5).
     ping::expectLength(name, m.payload, 0);
     request(m.id, out);
 }

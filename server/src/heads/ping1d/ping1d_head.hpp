@@ -52,12 +52,12 @@ struct Settings {
 // scan_start is the host's. Gain is not automatic: it stays as set.
 class Ping1DHead final : public DeviceHead {
 public:
-    // device_information: 1 = Ping1D (docs/device-protocols.md §1.2); revision 1 =
+    // device_information: 1 = Ping1D (docs/wire-formats.md §1.2); revision 1 =
     // the original Ping Sonar, 2 = Ping2 (ping-viewer issue #1079).
     static constexpr std::uint8_t kDeviceType = 1, kDeviceRevision = 1;
     // The latest Ping1D firmware, 3.29 (ping-viewer PR #1078).
     static constexpr std::uint16_t kFirmwareMajor = 3, kFirmwareMinor = 29;
-    static constexpr std::uint8_t kDeviceId = 1;  // replies' src (docs/device-protocols.md §1.8)
+    static constexpr std::uint8_t kDeviceId = 1;  // replies' src (docs/wire-formats.md §1.8)
     // Static readings: the nominal 5 V rail ("The 5V rail voltage", ping1d.json)
     // and the centres of brping's ping1d-simulation.py temperatures.
     static constexpr std::uint16_t kVoltage5 = 5000;              // mV

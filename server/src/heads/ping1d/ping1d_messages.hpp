@@ -1,5 +1,5 @@
 // The Ping1D's own Ping protocol messages (ids 1000-1999), over the common
-// framing of heads/ping. Layouts: docs/device-protocols.md §1.5 and ping-protocol
+// framing of heads/ping. Layouts: docs/wire-formats.md §1.5 and ping-protocol
 // src/definitions/ping1d.json; every field little-endian, units as on the wire.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The Ping360 Ethernet discovery: a host broadcasts the datagram "Discovery"
 // to UDP port 30303 and each Ping360 answers with four CRLF-ended lines
-// (docs/device-protocols.md §1.4). Pure.
+// (docs/wire-formats.md §1.4). Pure.
 #pragma once
 
 #include <optional>

@@ -31,7 +31,7 @@ std::uint16_t dataLength(const char* name, const std::string& data) {
 }
 
 // The six fields transducer, device_data and auto_device_data begin with,
-// in this order (docs/device-protocols.md §1.3).
+// in this order (docs/wire-formats.md §1.3).
 template <typename M>
 Writer& writeSettings(Writer& w, const M& m) {
     return w.u8(m.mode)

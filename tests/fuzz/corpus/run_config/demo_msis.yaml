@@ -15,7 +15,7 @@ sonars:
     min_range: 0.5
     max_range: 50
     sound_speed: 1500
-    frequency: 300000       # Hz; orogen's default (docs/seed-method.md §5)
+    frequency: 300000       # Hz; orogen's default (docs/cerqueira.md §5)
     step_deg: 1.8
     mode: continuous        # or sector: sector_start_deg → sector_stop_deg and back
     sector_start_deg: -180  # ping 0 looks astern
