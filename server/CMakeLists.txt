@@ -41,10 +41,15 @@ add_library(sonarsim_core STATIC
   src/sonar/beam_lut.cpp
   src/sonar/range_binner.cpp
   src/sonar/forward_looking_sonar.cpp
-  src/sonar/msis_config.cpp
-  src/sonar/sss_config.cpp
-  src/sonar/scan_schedule.cpp
+  src/sonar/msis/msis_config.cpp
+  src/sonar/sss/sss_config.cpp
+  src/sonar/msis/scan_schedule.cpp
   src/sonar/sonar_spec.cpp
+  src/sonar/fls_pipeline.cpp
+  src/sonar/sonar_models.cpp
+  src/sonar/fls/fls_model.cpp
+  src/sonar/msis/msis_model.cpp
+  src/sonar/sss/sss_model.cpp
   src/sonar/presets.cpp
   src/sonar/sample_encoding.cpp
   src/sonar/bottom_detector.cpp
@@ -62,7 +67,6 @@ add_library(sonarsim_core STATIC
   src/daemon/install_paths.cpp
   src/daemon/run_config.cpp
   src/daemon/cli.cpp
-  src/daemon/fls_pipeline.cpp
   src/daemon/render_thread.cpp
   src/daemon/session.cpp
   src/daemon/head_session.cpp

@@ -37,14 +37,14 @@
 #include <sys/wait.h>
 
 #include "bench_support.hpp"
-#include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
 #include "heads/ping360/ping360_head.hpp"
+#include "sonar/fls_pipeline.hpp"
 #include "sonar/forward_looking_sonar.hpp"
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
+#include "sonar/msis/scan_schedule.hpp"
 #include "sonar/presets.hpp"
-#include "sonar/scan_schedule.hpp"
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
@@ -187,13 +187,13 @@ struct Result {
 
 // The stage timings of `frames` pings after `warmup`, the vehicle turning
 // 0.5° per frame so that each frame sees a new view.
-std::vector<daemon::StageTimings> timePings(daemon::FlsPipeline& pipeline, const daemon::RunConfig& rc, int frames,
-                                            int warmup) {
-    std::vector<daemon::StageTimings> out;
+std::vector<sonar::StageTimings> timePings(sonar::FlsPipeline& pipeline, const daemon::RunConfig& rc, int frames,
+                                           int warmup) {
+    std::vector<sonar::StageTimings> out;
     for (int i = -warmup; i < frames; ++i) {
         Pose vehicle = rc.vehiclePose;
         vehicle.Rot() = vehicle.Rot() * Quat(0, 0, deg2rad(0.5 * i));
-        daemon::StageTimings t;
+        sonar::StageTimings t;
         pipeline.ping(vehicle * rc.sonars[0].mount, 0.1 * i, &t);
         if (i >= 0) out.push_back(t);
     }
@@ -206,7 +206,7 @@ Result timeScene(const std::string& name, const fs::path& scenePath, const daemo
     const scene::Scene world = scene::loadSdfWorld(scenePath, scene::ResourceResolver(rc.resourcePaths));
     sonar::FlsConfig config = rc.sonars[0].fls;
     if (change) change(config);
-    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, config);
+    sonar::FlsPipeline pipeline(context, world, rc.shaderDir, config);
     std::vector<double> samples[4];
     for (const auto& t : timePings(pipeline, rc, frames, warmup)) {
         samples[0].push_back(t.renderMs);
@@ -276,7 +276,7 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
         sonar::FlsConfig c = rc.sonars[0].fls;
         c.renderSize = sonar::RenderSize{std::max(1, int(std::lround(base.width * scale))),
                                          std::max(1, int(std::lround(base.height * scale)))};
-        daemon::FlsPipeline pipeline(context, bed, rc.shaderDir, c);
+        sonar::FlsPipeline pipeline(context, bed, rc.shaderDir, c);
         // The wall face is 20 m ahead and fills the aperture: a beam [φ0, φ1]
         // on it returns (sin φ1 − sin φ0)(θh + sin 2θh / 2), as cos ψ = cos θ cos φ.
         const double half = c.apertureVertical / 2;
@@ -285,7 +285,7 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
         };
         double edgeError = 0;
         for (const auto& [edge, wallWorld] : walls) {
-            daemon::FlsPipeline wallPipeline(context, wallWorld, rc.shaderDir, c);
+            sonar::FlsPipeline wallPipeline(context, wallWorld, rc.shaderDir, c);
             const sonar::SonarFrame wall = wallPipeline.ping(level, 0.0);
             for (size_t b = 0; b < wall.beams(); ++b) {
                 const double lo = -c.fovHorizontal / 2 + b * c.beamSpacing(), hi = lo + c.beamSpacing();
@@ -299,7 +299,7 @@ std::vector<Accuracy> accuracySweep(const daemon::RunConfig& rc, gl::HeadlessCon
         std::vector<double> ms;
         sonar::SonarFrame f;
         for (int i = -3; i < frames; ++i) {
-            daemon::StageTimings t;
+            sonar::StageTimings t;
             f = pipeline.ping(pose, 0.0, &t);
             if (i >= 0) ms.push_back(t.totalMs);
         }
@@ -368,7 +368,7 @@ Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc
     p360::Ping360Head device(beam, head.dbMin, head.dbMax);
     // The sample period that gives `range` over 1200 samples: R = sp · 25 ns · n · c / 2.
     const int samplePeriod = int(std::lround(2.0 * range / (25e-9 * beam.bins * beam.soundSpeed)));
-    daemon::FlsPipeline pipeline(context, world, rc.shaderDir, beam);
+    sonar::FlsPipeline pipeline(context, world, rc.shaderDir, beam);
     // The demo_msis vehicle, level at (0, 0, 2.7), with the head 0.3 m above.
     const Pose sonarPose = Pose(0, 0, 2.7, 0, 0, 0) * Pose(0, 0, 0.3, 0, 0, 0);
     std::vector<double> samples[5];
@@ -385,7 +385,7 @@ Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc
         t.transmit = 1;
         const heads::Reaction asked = device.handle(p360::message(t));
         if (!asked.ping) throw std::runtime_error("ping360 bench: the head refused the transducer message");
-        daemon::StageTimings st;
+        sonar::StageTimings st;
         const sonar::SonarFrame frame = pipeline.ping(sonar::headPose(sonarPose, asked.ping->azimuth), 0.0, &st);
         const auto t0 = Clock::now();
         const heads::Reaction done = device.onFrame(frame);
@@ -445,7 +445,7 @@ std::vector<TermCost> timeAcousticTerms(const daemon::RunConfig& rc, gl::Headles
         sonar::FlsConfig config = rc.sonars[0].fls;
         config.acoustics = off;
         change(config.acoustics);
-        daemon::FlsPipeline pipeline(context, world, rc.shaderDir, config);
+        sonar::FlsPipeline pipeline(context, world, rc.shaderDir, config);
         std::vector<double> binning, total;
         for (const auto& t : timePings(pipeline, rc, frames, warmup)) {
             binning.push_back(t.binningMs);

@@ -2,11 +2,11 @@
 
 Builds an earlier commit (BASE, default 2d1c41c) in a worktree of its own, with this tree's
 server/bench/bench_fls.cpp dropped into it, so that both builds time the very same workloads
-(the bench uses only pipeline calls both commits have). Then runs the two sonarsim-bench back to
-back, and the Oculus head and whole-vehicle benches against both daemons, for a few rounds in alternating order (a
-shared VM's speed drifts by tens of percent over minutes), and writes compare.md and
-compare.json: each workload's median and p95 before and after (the median over the rounds of
-each round's figure), and the ratio of the medians.
+(the bench uses only pipeline calls both commits have; headers moved since are forwarded).
+Then runs the two sonarsim-bench back to back, and the Oculus head and whole-vehicle benches
+against both daemons, for a few rounds in alternating order (a shared VM's speed drifts by tens
+of percent over minutes), and writes compare.md and compare.json: each workload's median and p95
+before and after (the median over the rounds of each round's figure), and the ratio of the medians.
 
     .venv/bin/python server/bench/compare.py --base 2d1c41c --out reports/bench
 """
@@ -27,6 +27,27 @@ from bench_common import cpu_model
 ROOT = Path(__file__).resolve().parents[2]
 
 
+# Headers the bench includes that have moved since BASE: each new path, the old one, and the names
+# that moved with it into sonarsim::sonar. Where BASE lacks the new path, a forwarding header is
+# written into its worktree, so the bench still compiles the same calls against it.
+MOVED_HEADERS = {
+    "sonar/fls_pipeline.hpp": ("daemon/fls_pipeline.hpp", ["daemon::FlsPipeline", "daemon::StageTimings"]),
+    "sonar/msis/msis_config.hpp": ("sonar/msis_config.hpp", []),
+    "sonar/msis/scan_schedule.hpp": ("sonar/scan_schedule.hpp", []),
+}
+
+
+def forward_moved_headers(src):
+    for new, (old, names) in MOVED_HEADERS.items():
+        path = src / "server" / "src" / new
+        if path.exists():
+            continue
+        path.parent.mkdir(parents=True, exist_ok=True)
+        using = "".join(f"using {name};\n" for name in names)
+        body = f"namespace sonarsim::sonar {{\n{using}}}\n" if names else ""
+        path.write_text(f'#pragma once\n#include "{old}"\n{body}')
+
+
 def build_base(base, work):
     src = work / "src"
     if not src.exists():
@@ -34,6 +55,7 @@ def build_base(base, work):
     subprocess.run(["git", "-C", str(src), "checkout", "--detach", "--force", base], check=True)
     for name in ("bench_fls.cpp", "bench_support.hpp"):
         shutil.copy(ROOT / "server" / "bench" / name, src / "server" / "bench" / name)
+    forward_moved_headers(src)
     build = src / "build"
     subprocess.run(
         ["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release"],

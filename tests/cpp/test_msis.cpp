@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
+#include "sonar/msis/scan_schedule.hpp"
 #include "sonar/presets.hpp"
-#include "sonar/scan_schedule.hpp"
 #include "test_support.hpp"
 
 using namespace sonarsim;
@@ -307,7 +307,7 @@ TEST(MsisRender, A360ScanFindsEachNearPostAtItsRangeAndBearing) {
     const sonar::FlsConfig beam = sonar::beamConfig(m);
     const scene::Scene scene =
         scene::loadSdfWorld(SONARSIM_SOURCE_DIR "/scenes/demo_msis/world.sdf", scene::ResourceResolver());
-    daemon::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), beam);
+    sonar::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), beam);
 
     // The vehicle at (0, 0, 2.7), the MSIS 0.3 m above it: the sonar at
     // (0, 0, 3) (scenes/demo_msis/README.md). The vehicle is yawed 18° (ten

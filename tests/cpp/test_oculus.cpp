@@ -418,11 +418,18 @@ TEST(OculusStatus, DatagramOfEachModel) {
     const std::string m1200 = statusDatagram(Model::M1200d, "10.1.200.255");
     EXPECT_EQ(u16At(m1200, 22), 1042);  // partNumberM1200d
     EXPECT_EQ(m1200.substr(52, 4), std::string("\x0A\x01\xC8\xFF", 4));
+    // connectedIpAddr (offset 60): 0.0.0.0 while no one is connected, else the client's address.
+    EXPECT_EQ(m750.substr(60, 4), std::string(4, '\0'));
+    const std::string inUse = statusDatagram(Model::M750d, "127.0.0.1", "192.168.2.9");
+    EXPECT_EQ(inUse.substr(60, 4), std::string("\xC0\xA8\x02\x09", 4));
+    EXPECT_EQ(inUse.substr(0, 60), m750.substr(0, 60));
+    EXPECT_EQ(inUse.substr(64), m750.substr(64));
 }
 
 TEST(OculusStatus, RefusesWhatIsNotADottedAddress) {
     for (const char* bad : {"", "127.0.0", "127.0.0.1.5", "256.0.0.1", "1.2.3.x", "1..2.3", "localhost", "1.2.3.4 "})
         EXPECT_THROW(statusDatagram(Model::M750d, bad), std::invalid_argument) << bad;
+    EXPECT_THROW(statusDatagram(Model::M750d, "127.0.0.1", "::1"), std::invalid_argument);
 }
 
 // --- Parser ------------------------------------------------------------

@@ -112,7 +112,7 @@ TEST(SdfWorld, AScaledMeshRendersAtItsComposedPose) {
     c.minRange = 0;
     c.maxRange = 20;
     c.bins = 200;  // 0.1 m bins
-    daemon::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
+    sonar::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
     const auto frame = pipeline.ping(Pose(), 0);
     int first = -1;
     for (int k = 0; k < 200 && first < 0; ++k)
@@ -141,7 +141,7 @@ TEST(SdfWorld, EveryMeshFormatRendersWithTrueNormals) {
         const auto file =
             dir.write(std::string("w_") + ext + ".sdf", world(meshVisual("cube", "10.05 0 0 0 0 0", mesh, 2)));
         const auto sceneGraph = scene::loadSdfWorld(file, scene::ResourceResolver());
-        daemon::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
+        sonar::FlsPipeline pipeline(context(), sceneGraph, daemon::defaultShaderDir(), c);
         EXPECT_NEAR(beamEnergy(pipeline.ping(Pose(), 0), 0) / expected, 1.0, 0.01) << mesh;
     }
 }

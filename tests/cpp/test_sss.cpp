@@ -10,7 +10,7 @@
 
 #include "daemon/run_config.hpp"
 #include "heads/native/native_codec.hpp"
-#include "sonar/sss_config.hpp"
+#include "sonar/sss/sss_config.hpp"
 #include "test_support.hpp"
 
 using namespace sonarsim;
@@ -297,7 +297,7 @@ sonar::SonarFrame pingOver(const std::string& models, const SssConfig& c, bool b
     const scene::Scene scene = scene::loadSdfWorld(dir.write("world.sdf", world(models)), scene::ResourceResolver());
     sonar::FlsConfig base;
     base.acoustics.beamPattern = beamPattern;
-    daemon::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), sonar::channelConfig(c, base));
+    sonar::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), sonar::channelConfig(c, base));
     return sonar::sideScanPing(c, sonarPose, [&](const Pose& pose) { return pipeline.ping(pose, 0.0); });
 }
 

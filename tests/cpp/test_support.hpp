@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "daemon/fls_pipeline.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
 #include "gl/headless_context.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
+#include "sonar/fls_pipeline.hpp"
 
 namespace sonarsim::test {
 
@@ -147,7 +147,7 @@ inline Rendered renderWorld(const std::string& sdf, const sonar::FlsConfig& conf
     TempDir dir;
     const auto file = dir.write("world.sdf", sdf);
     const scene::Scene scene = scene::loadSdfWorld(file, scene::ResourceResolver(std::move(resourcePaths)));
-    daemon::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), config);
+    sonar::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), config);
     Rendered r;
     r.frame = pipeline.ping(sonarPose, 0.0);
     r.gbuffers = pipeline.gbuffers();

@@ -29,9 +29,9 @@
 #include "heads/ping360/ping360_head.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
 #include "sonar/presets.hpp"
-#include "sonar/sss_config.hpp"
+#include "sonar/sss/sss_config.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 namespace sonarsim::fuzz {

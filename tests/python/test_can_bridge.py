@@ -25,7 +25,7 @@ import pynmea2
 import pytest
 import serial
 import sonarsim
-from nmea2000 import NMEA2000Decoder, State, create_encoder
+from nmea2000 import NMEA2000Decoder, State, backend, create_encoder
 from nmea2000.input_formats import N2KFormat
 from sonarsim_can import node, pose
 from sonarsim_can.bridge import Bridge, Options
@@ -510,6 +510,22 @@ class BusNode:
     def request(self, pgn, source, destination=255):
         self.send(59904, pgn.to_bytes(3, "little"), source, priority=6, destination=destination)
 
+    def send_fast(self, pgn, payload, source, priority=3, destination=255):
+        """`payload` as one fast packet (NMEA 2000: frame 0 has the counter byte, the length and 6
+        bytes, each later frame its counter byte and 7; the last is padded with 0xFF)."""
+        sequence = 1
+        chunks = [payload[:6]] + [payload[i : i + 7] for i in range(6, len(payload), 7)]
+        for i, chunk in enumerate(chunks):
+            head = bytes([sequence << 5 | i]) + (bytes([len(payload)]) if i == 0 else b"")
+            data = (head + chunk).ljust(8, b"\xff")
+            self.send(pgn, data, source, priority=priority, destination=destination)
+
+    def request_group_function(self, pgn, source, destination, interval=0xFFFFFFFF):
+        """PGN 126208 Request (function 0) for `pgn`: canboat's layout, function code, PGN (3 bytes),
+        transmission interval (4, ms; all ones: no change), interval offset (2) and no parameters."""
+        payload = bytes([0]) + pgn.to_bytes(3, "little") + interval.to_bytes(4, "little") + b"\xff\xff" + b"\x00"
+        self.send_fast(126208, payload, source, destination=destination)
+
     def close(self):
         if self.bus is None:
             return
@@ -737,6 +753,67 @@ def test_iso_requests_are_answered(can_bus, bus_node, bridge, sounder):
     bus_node.request(126996, TEST_ADDRESS, destination=address + 1)
     time.sleep(1.0)
     assert {m.PGN for _, m in bus_node.messages(n) if m.source == address} <= {128267, 126993}
+
+
+def test_configuration_information_and_a_request_group_function_are_answered(can_bus, bus_node, bridge, sounder):
+    bridge(can_bus[0], *sounder)
+    address, _, _ = wait_claimed(bus_node)
+    bus_node.claim(TEST_NAME, TEST_ADDRESS)
+    bus_node.expect(lambda m: m.PGN == 128267 and m.source == address)  # a depth to answer with
+    # PGN 126998, in the node's transmit list, is answered rather than NAKed.
+    n = len(bus_node.frames)
+    bus_node.request(126998, TEST_ADDRESS, destination=address)
+    config, _ = bus_node.expect(lambda m: m.PGN in (126998, 59392) and m.source == address, after=n)
+    assert config.PGN == 126998 and fields(config)["manufacturerInformation"] == node.MANUFACTURER_INFORMATION
+    # A Request group function for Water Depth: the depth, and an Acknowledge with codes 0.
+    n = len(bus_node.frames)
+    bus_node.request_group_function(128267, TEST_ADDRESS, destination=address)
+    ack, i = bus_node.expect(lambda m: m.PGN == 126208 and m.source == address, after=n)
+    assert ack.destination == TEST_ADDRESS
+    assert {k: v for k, v in fields(ack).items() if k != "parameter"} == {
+        "functionCode": "Acknowledge",
+        "pgn": 128267,
+        "pgnErrorCode": "Acknowledge",
+        "transmissionIntervalPriorityErrorCode": "Acknowledge",
+        "numberOfParameters": 0,
+    }
+    # The depth goes out just before the acknowledgement (the 20 Hz stream may come in between).
+    assert any(m.PGN == 128267 and m.source == address for _, m in bus_node.messages(n)[: i - n])
+    # Another interval cannot be kept: interval code 1, the PGN still acknowledged.
+    n = len(bus_node.frames)
+    bus_node.request_group_function(128267, TEST_ADDRESS, destination=address, interval=500)
+    ack, _ = bus_node.expect(lambda m: m.PGN == 126208 and m.source == address, after=n)
+    assert fields(ack)["pgnErrorCode"] == "Acknowledge"
+    assert fields(ack)["transmissionIntervalPriorityErrorCode"] == "Transmit Interval/Priority not supported"
+    # A PGN it does not send: "PGN not supported".
+    n = len(bus_node.frames)
+    bus_node.request_group_function(130312, TEST_ADDRESS, destination=address)
+    ack, _ = bus_node.expect(lambda m: m.PGN == 126208 and m.source == address, after=n)
+    assert (fields(ack)["pgn"], fields(ack)["pgnErrorCode"]) == (130312, "PGN not supported")
+
+
+# PGN 126208 Request for Water Depth, no interval change, no parameters (canboat's layout).
+WATER_DEPTH_REQUEST = bytes([0]) + (128267).to_bytes(3, "little") + b"\xff\xff\xff\xff" + b"\xff\xff\x00"
+
+
+def group_function(payload, destination):
+    message = backend.decode(126208, payload, TEST_ADDRESS, destination, 3)
+    message.source, message.destination = TEST_ADDRESS, destination
+    return message
+
+
+def test_a_request_before_any_depth_is_temporarily_not_available_and_a_broadcast_one_unacknowledged():
+    (ack,) = node.depth_request_reply(group_function(WATER_DEPTH_REQUEST, 35), None, source=35)
+    assert (ack.PGN, ack.source, ack.destination) == (126208, 35, TEST_ADDRESS)
+    assert backend.encode(ack) == bytes([2]) + (128267).to_bytes(3, "little") + bytes([0x02, 0]) + b"\xf0"
+    depth = node.water_depth(0, 3.75, 0.5, 100.0, source=35)
+    assert node.depth_request_reply(group_function(WATER_DEPTH_REQUEST, 255), depth, 35) == [depth]
+    assert node.depth_request_reply(group_function(WATER_DEPTH_REQUEST, 255), None, 35) == []
+    # A command (function 1), or a request for another PGN, is left to nmea2000.
+    command = bytes([1]) + (128267).to_bytes(3, "little") + b"\x08\x00"
+    assert node.depth_request_reply(group_function(command, 35), depth, 35) is None
+    other = bytes([0]) + (130312).to_bytes(3, "little") + WATER_DEPTH_REQUEST[4:]
+    assert node.depth_request_reply(group_function(other, 35), depth, 35) is None
 
 
 def test_a_higher_priority_name_takes_the_address_and_a_lower_one_does_not(can_bus, bus_node, bridge, sounder):

@@ -122,6 +122,22 @@ def test_status_datagrams_announce_the_sonar(daemon, tmp_path, model, part):
         assert status & 0x07 == 3  # MainRun
         assert status & ((1 << 14) | (1 << 15) | (1 << 16)) == 0  # no temperature or transmit alarm
         assert d[52:56] == socket.inet_aton("127.0.0.1")  # ipAddr, where the client is to connect
+        assert d[60:64] == bytes(4)  # connectedIpAddr: no one is connected yet
+
+
+def test_the_status_names_the_connected_client_and_forgets_it_once_it_goes(daemon, tmp_path):
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as udp:
+        udp.bind(("127.0.0.1", 0))
+        udp.settimeout(5)
+        port = start_head(daemon, tmp_path, status_port=udp.getsockname()[1])
+        client = OculusClient(port)
+        # A datagram sent before the connection was accepted may still be in the queue.
+        statuses = [udp.recvfrom(4096)[0][60:64] for _ in range(3)]
+        assert statuses[-1] == socket.inet_aton("127.0.0.1"), statuses
+        client.close()
+        deadline = time.monotonic() + 10
+        while udp.recvfrom(4096)[0][60:64] != bytes(4):
+            assert time.monotonic() < deadline, "the client's address stayed in the status"
 
 
 # --- Fires and answers -----------------------------------------------------------------------

@@ -56,12 +56,14 @@ class Bridge:
         self.pose: VehiclePose | None = None  # None until the daemon's is known
         self._pose_changed = asyncio.Event()
         self.device = None
+        self._last_depth: NMEA2000Message | None = None  # the last Water Depth sent, for a request
 
     async def run(self, stop: asyncio.Event) -> None:
         o = self.options
         transport = node.CanTransport(o.interface, o.channel, bitrate=o.bitrate)
         self.device = node.make_device(transport, address=o.address, state=o.state, heartbeat=o.heartbeat)
         self.device.set_receive_callback(self._on_message)
+        self.device.set_group_function_handler(self._on_group_function)
         tasks = [asyncio.create_task(t) for t in (self._depth_loop(), self._pose_loop(), self._report_address())]
         tasks.append(asyncio.create_task(self.device.start()))  # retries until the port opens
         try:
@@ -130,6 +132,16 @@ class Bridge:
                 away = False
             await asyncio.sleep(1.0 / self.options.pose_rate)
 
+    async def _on_group_function(self, message: NMEA2000Message) -> bool:
+        source = node.sending_address(self.device)
+        replies = None if source is None else node.depth_request_reply(message, self._last_depth, source)
+        if replies is None:
+            return False
+        for reply in replies:
+            reply.source = source
+            await self.device.send(reply)
+        return True
+
     # ---- depth source → bus ----
 
     async def _depth_loop(self) -> None:
@@ -138,8 +150,10 @@ class Bridge:
             source = node.sending_address(self.device)
             if source is None:
                 continue  # no address yet: a node sends nothing but its claim
+            message = node.water_depth(sid, r.depth, r.offset, r.max_range, source)
+            self._last_depth = message
             try:
-                await self.device.send(node.water_depth(sid, r.depth, r.offset, r.max_range, source))
+                await self.device.send(message)
             except (can.CanError, OSError, RuntimeError) as e:  # the transport reconnects by itself
                 logger.warning("water depth not sent: %s", e)
             sid += 1

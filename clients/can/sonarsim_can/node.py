@@ -2,8 +2,10 @@
 
 nmea2000's N2KDevice does the node's duties: ISO 11783-5 address claim (PGN 60928, NAME
 arbitration, moving to a free address when a higher-priority NAME claims ours), answers to ISO
-requests (59904) for the address claim, product information and PGN lists, product information
-(126996, a fast packet) once claimed, and the heartbeat (126993).
+requests (59904) for the address claim, product and configuration information and PGN lists,
+product (126996) and configuration information (126998), fast packets, once claimed, and the
+heartbeat (126993). A group function (126208) that requests Water Depth is answered here
+(`depth_request_reply`); every other request or command gets nmea2000's "PGN not supported".
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ DEVICE_FUNCTION = 130
 INDUSTRY_GROUP = 4
 PRODUCT_CODE = 1  # a product code is assigned at NMEA certification; this node has none
 MODEL_ID = "sonarsim-can"
+# PGN 126998: N2KDevice answers a request for it only when one of its strings is set.
+MANUFACTURER_INFORMATION = "sonarsim: a simulated depth sounder"
 
 WATER_DEPTH = 128267
 WATER_DEPTH_PRIORITY = 3  # as in the reference's verified frame (docs/wire-formats.md §5.3)
@@ -87,10 +91,21 @@ def _kept_unique_number(state: Path) -> int | None:
 NAME_RESERVED_BIT = 1 << 48
 
 
+class _Device(N2KDevice):
+    """N2KDevice, whose `address` is the address it may send from. In nmea2000 2026.10.3 that is the
+    preferred address while a contest that the node won settles, and its heartbeat, sent from
+    `address`, then goes out from an address the node does not hold."""
+
+    @property
+    def address(self) -> int:
+        held = self._claimer.send_address
+        return super().address if held is None else held
+
+
 def make_device(client, *, address: int, state: Path, heartbeat: float) -> N2KDevice:
     """The node on `client`: it claims `address` first (or the address it held last, which it keeps
     with its unique number in the JSON file `state`) and sends a heartbeat every `heartbeat` s."""
-    device = N2KDevice(
+    device = _Device(
         client,
         preferred_address=address,
         unique_number=_kept_unique_number(state),
@@ -103,6 +118,7 @@ def make_device(client, *, address: int, state: Path, heartbeat: float) -> N2KDe
         model_id=MODEL_ID,
         model_version=f"sonarsim-can {version('sonarsim-can')}",
         software_version_code=version("sonarsim-can"),
+        manufacturer_information=MANUFACTURER_INFORMATION,
         transmit_pgns=[WATER_DEPTH],
         receive_pgns=list(POSE_PGNS),
         heartbeat_interval=heartbeat,
@@ -112,6 +128,54 @@ def make_device(client, *, address: int, state: Path, heartbeat: float) -> N2KDe
     device._own_name &= ~NAME_RESERVED_BIT  # pylint: disable=protected-access
     device._claimer = device._new_claimer()  # pylint: disable=protected-access
     return device
+
+
+# PGN 126208's codes (canboat's GROUP_FUNCTION, PGN_ERROR_CODE and TRANSMISSION_INTERVAL lookups).
+GROUP_FUNCTION_REQUEST = 0
+PGN_ACKNOWLEDGE = 0
+PGN_TEMPORARILY_NOT_AVAILABLE = 2
+INTERVAL_ACKNOWLEDGE = 0
+INTERVAL_NOT_SUPPORTED = 1
+# A request's transmission interval that changes nothing: none given, or "restore the default".
+INTERVALS_KEPT = (None, 0xFFFFFFFF, 0xFFFFFFFE)
+GROUP_FUNCTION_PRIORITY = 3
+
+
+def depth_request_reply(
+    request: NMEA2000Message, last_depth: NMEA2000Message | None, source: int
+) -> list[NMEA2000Message] | None:
+    """What the node sends for a group function (126208) from the bus: None when it is not a Request
+    for Water Depth (nmea2000 then acknowledges "PGN not supported"). Otherwise, as NMEA 2000 devices
+    answer a Request group function (ttlappalainen/NMEA2000, N2kGroupFunction.cpp): the last depth,
+    broadcast, and, to a request addressed to this node, an Acknowledge whose PGN code is 0, or 2
+    (temporarily not available) before any depth; its interval code is 1 (not supported) when the
+    request asks for another transmission interval, which this node, sending each reading as it
+    comes, cannot keep."""
+    raw = {f.id: f.raw_value for f in request.fields}
+    if request.PGN != 126208 or raw.get("functionCode") != GROUP_FUNCTION_REQUEST or raw.get("pgn") != WATER_DEPTH:
+        return None
+    interval = raw.get("transmissionInterval")
+    replies = [] if last_depth is None else [last_depth]
+    if request.destination != 255:
+        pgn_code = PGN_ACKNOWLEDGE if last_depth is not None else PGN_TEMPORARILY_NOT_AVAILABLE
+        interval_code = INTERVAL_ACKNOWLEDGE if interval in INTERVALS_KEPT else INTERVAL_NOT_SUPPORTED
+        fields = [
+            NMEA2000Field("pgn", value=WATER_DEPTH),
+            NMEA2000Field("pgnErrorCode", value=pgn_code),
+            NMEA2000Field("transmissionIntervalPriorityErrorCode", value=interval_code),
+            NMEA2000Field("numberOfParameters", value=0),
+            NMEA2000Field("parameter", value=0),
+        ]
+        ack = NMEA2000Message(
+            PGN=126208,
+            id="nmeaAcknowledgeGroupFunction",
+            priority=GROUP_FUNCTION_PRIORITY,
+            source=source,
+            destination=request.source,
+            fields=fields,
+        )
+        replies.append(ack)
+    return replies
 
 
 def sending_address(device: N2KDevice) -> int | None:

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/install_paths.hpp"
-#include "sonar/sss_config.hpp"
+#include "sonar/sss/sss_config.hpp"
 
 namespace sonarsim::daemon {
 

@@ -1,12 +1,13 @@
 #include "daemon/head_factory.hpp"
 
+#include "heads/ipv4.hpp"
 #include "heads/nmea0183/depth_sounder_head.hpp"
 #include "heads/oculus/oculus_head.hpp"
 #include "heads/oculus/oculus_status.hpp"
 #include "heads/ping1d/ping1d_head.hpp"
 #include "heads/ping360/ping360_head.hpp"
 #include "io/endpoint.hpp"
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
 #include "sonar/presets.hpp"
 
 namespace sonarsim::daemon {
@@ -38,12 +39,14 @@ std::string headDescription(const HeadSpec& spec) {
     return headLabel(spec.kind);
 }
 
-std::string oculusStatus(const HeadSpec& spec) {
+std::string oculusStatus(const HeadSpec& spec, const std::string& connected) {
     // The address a client is to connect to: the head's TCP host, or the
     // loopback for a wildcard bind (a real head reports its own address).
     std::string host = io::parseEndpoint(spec.listen.at(0)).host;
     if (host == "0.0.0.0" || host.find(':') != std::string::npos) host = "127.0.0.1";
-    return heads::oculus::statusDatagram(heads::oculus::parseModel(spec.model), host);
+    std::string client = connected.empty() ? "" : io::parseEndpoint(connected).host;
+    if (!heads::parseIpv4(client)) client.clear();
+    return heads::oculus::statusDatagram(heads::oculus::parseModel(spec.model), host, client);
 }
 
 HeadTiming headTiming(const HeadSpec& spec, bool paced) {

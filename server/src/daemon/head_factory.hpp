@@ -16,8 +16,10 @@ std::unique_ptr<heads::DeviceHead> makeHead(const HeadSpec& spec);
 // Its kind in log lines: "Ping360", "Oculus M750d", ...
 std::string headDescription(const HeadSpec& spec);
 
-// The status datagram an Oculus head broadcasts.
-std::string oculusStatus(const HeadSpec& spec);
+// The status datagram an Oculus head broadcasts; `connected`: the host of
+// the client connected to it ("tcp://HOST:PORT", as ByteChannel::peer
+// gives it), "" when none is. A host that is not IPv4 is reported as none.
+std::string oculusStatus(const HeadSpec& spec, const std::string& connected = "");
 
 // `paced`: the line is a pty, which carries bytes as fast as they come unless the daemon slows them.
 HeadTiming headTiming(const HeadSpec& spec, bool paced);

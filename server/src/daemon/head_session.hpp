@@ -35,6 +35,7 @@ public:
     void start();
     std::uint64_t id() const { return id_; }
     bool isLine() const { return channel_->isLine(); }
+    std::string peer() const { return channel_->peer(); }
     // The daemon is stopping, as a device switched off: no more pings, the
     // message being written is finished and those queued behind it dropped.
     // Then a TCP connection is shut down (FIN, then the peer's, at most

@@ -13,7 +13,6 @@
 
 #include "daemon/cli.hpp"
 #include "daemon/discovery_responder.hpp"
-#include "daemon/fls_pipeline.hpp"
 #include "daemon/head_factory.hpp"
 #include "daemon/render_thread.hpp"
 #include "daemon/server.hpp"
@@ -24,6 +23,7 @@
 #include "output/scene_export.hpp"
 #include "render/shader_program.hpp"
 #include "scene/scene_error.hpp"
+#include "sonar/fls_pipeline.hpp"
 #include "sonar/view_plan.hpp"
 
 namespace fs = std::filesystem;
@@ -73,12 +73,12 @@ int renderOnce(const daemon::RunConfig& config, const scene::Scene& world, char*
         throw;
     }
     printContext(context->info());
-    daemon::FlsPipeline pipeline(*context, world, config.shaderDir, config.sonars.front().fls);
+    sonar::FlsPipeline pipeline(*context, world, config.shaderDir, config.sonars.front().fls);
     std::cout << "views:";
     for (const auto& v : pipeline.sonar().views()) std::cout << " " << v.width << "x" << v.height;
     std::cout << "\n";
 
-    daemon::StageTimings t;
+    sonar::StageTimings t;
     sonar::BinningStats stats;
     const sonar::SonarFrame frame = pipeline.ping(config.sonarPose(), 0.0, &t, &stats);
     if (stats.rejected > 0)
@@ -132,9 +132,10 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
             std::cout << label << " on " << listeners.back()->address() << "\n";
         }
         if (head.kind == daemon::HeadKind::Oculus && !head.status.empty()) {
-            beacons.push_back(
-                std::make_unique<daemon::StatusBeacon>(io, io::openUdpSender(io, io::parseEndpoint(head.status)),
-                                                       daemon::oculusStatus(head), std::chrono::seconds(1)));
+            beacons.push_back(std::make_unique<daemon::StatusBeacon>(
+                io, io::openUdpSender(io, io::parseEndpoint(head.status)),
+                [&server, &head, h] { return daemon::oculusStatus(head, server->headClient(h)); },
+                std::chrono::seconds(1)));
             std::cout << label << " sends its status to " << head.status << " every second\n";
         }
         if (!head.sendTo.empty()) {

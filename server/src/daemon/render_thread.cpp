@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "heads/native/native_codec.hpp"
+#include "sonar/msis/scan_schedule.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 namespace sonarsim::daemon {
@@ -11,13 +12,8 @@ using Clock = std::chrono::steady_clock;
 
 RenderThread::RenderThread(const RunConfig& config, const scene::Scene& scene, Sink sink)
     : config_(config), scene_(scene), sink_(std::move(sink)), vehicle_(config.vehiclePose) {
-    for (const auto& spec : config.sonars) {
-        sonars_.push_back(Sonar{spec, nullptr, 0, {}, {}, std::nullopt});
-        if (spec.msis) sonars_.back().scan.emplace(*spec.msis);
-    }
-    for (const auto& head : config.heads)
-        heads_.push_back(
-            Sonar{SonarSpec{head.name, head.mount, {}, std::nullopt, std::nullopt}, nullptr, 0, {}, {}, std::nullopt});
+    for (const auto& spec : config.sonars) sonars_.push_back(Sonar{spec, nullptr, {}, {}, {}});
+    for (const auto& head : config.heads) heads_.push_back(Head{head.name, head.mount, nullptr, {}});
     std::promise<void> ready;
     auto started = ready.get_future();
     thread_ = std::thread([this, &ready] { run(ready); });
@@ -77,17 +73,19 @@ void RenderThread::requestHeadPing(std::uint64_t session, std::uint64_t order, s
     {
         std::lock_guard<std::mutex> lock(mutex_);
         jobs_.push_back(Job{Job::Kind::HeadPing, session, order, head, vehicle_, stamp_,
-                            SonarSpec{heads_.at(head).spec.name, {}, beam, std::nullopt, std::nullopt}, azimuth});
+                            SonarSpec{heads_.at(head).name, {}, beam, std::nullopt, std::nullopt}, azimuth});
     }
     wake_.notify_all();
 }
 
-void RenderThread::deliver(Sonar& s, Delivery d) {
-    s.stage->post([this, d = std::move(d)]() mutable { sink_(std::move(d)); });
+sonar::RenderResources RenderThread::resources() const { return {*context_, scene_, config_.shaderDir}; }
+
+void RenderThread::deliver(Lane& lane, Delivery d) {
+    lane.stage->post([this, d = std::move(d)]() mutable { sink_(std::move(d)); });
 }
 
-void RenderThread::finishOn(Sonar& s, Delivery d, std::function<void(Delivery&)> finish) {
-    s.binning = s.stage->post([this, d = std::move(d), finish = std::move(finish)]() mutable {
+void RenderThread::finishOn(Lane& lane, Delivery d, std::function<void(Delivery&)> finish) {
+    lane.binning = lane.stage->post([this, d = std::move(d), finish = std::move(finish)]() mutable {
         try {
             finish(d);
         } catch (const std::exception& e) {
@@ -115,87 +113,55 @@ void RenderThread::fail(Delivery& d, const std::string& why) {
 }
 
 void RenderThread::renderHead(const Job& job) {
-    Sonar& h = heads_[job.sonar];
+    Head& h = heads_[job.sonar];
     Delivery d;
     d.kind = Delivery::Kind::HeadFrame;
     d.sonar = job.sonar;
     d.session = job.session;
     d.requestId = job.requestId;
-    // The last ping's binning reads the pipeline that this one may rebuild or retune.
-    h.stage->waitFor(h.binning);
+    // The last ping's binning reads the model that this one may rebuild or retune.
+    h.lane.stage->waitFor(h.lane.binning);
     try {
-        if (!h.pipeline || !sonar::sameGeometry(job.spec.fls, h.spec.fls))
-            h.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
+        if (h.beam)
+            h.beam->configure(job.spec, false);
         else
-            h.pipeline->retune(job.spec.fls);
-        h.spec.fls = job.spec.fls;
-        const Pose head = sonar::headPose(*job.vehicle * h.spec.mount, job.azimuth);
-        const FlsPipeline::Rendered rendered = h.pipeline->render(head, job.stamp);
-        finishOn(h, std::move(d), [rendered, number = h.pings++, pipeline = h.pipeline.get()](Delivery& out) {
-            sonar::SonarFrame frame = pipeline->bin(rendered, &out.timings);
+            h.beam = std::make_unique<sonar::FlsModel>(job.spec, resources());
+        const Pose head = sonar::headPose(*job.vehicle * h.mount, job.azimuth);
+        sonar::SonarModel::Finish finish = h.beam->render(head, job.stamp);
+        finishOn(h.lane, std::move(d), [finish = std::move(finish), number = h.lane.pings++](Delivery& out) {
+            sonar::SonarFrame frame = finish(out.timings);
             frame.pingNumber = number;
             out.raw = std::make_shared<const sonar::SonarFrame>(std::move(frame));
         });
     } catch (const std::exception& e) {
         fail(d, e.what());
-        deliver(h, std::move(d));
+        deliver(h.lane, std::move(d));
     }
 }
 
 void RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, Delivery d) {
     Sonar& s = sonars_[index];
     d.sonar = index;
-    s.stage->waitFor(s.binning);
+    s.lane.stage->waitFor(s.lane.binning);
     try {
-        if (!s.pipeline) throw std::runtime_error("sonar '" + s.spec.name + "' has no pipeline");
-        const Pose sonarPose = vehicle * s.spec.mount;
-        // What the stage finishes: binning (unless done here), then the native frame.
-        std::function<sonar::SonarFrame(StageTimings&)> finish;
-        if (s.scan) {
-            // An MSIS pings where its head points now, at the vehicle pose of this
-            // ping; the frame gives the head angle on the mount, as the FLS its beams.
-            const sonar::ScanPing head = s.scan->next();
-            const FlsPipeline::Rendered rendered = s.pipeline->render(sonar::headPose(sonarPose, head.azimuth), stamp);
-            finish = [rendered, sonarPose, azimuth = head.azimuth, pipeline = s.pipeline.get()](StageTimings& t) {
-                sonar::SonarFrame frame = pipeline->bin(rendered, &t);
-                frame.sonarPose = sonarPose;
-                for (auto& a : frame.beamAzimuths) a += float(azimuth);
-                return frame;
-            };
-        } else if (s.spec.sss) {
-            // An SSS renders its two channels at the vehicle pose of this ping,
-            // one after the other on its one pipeline, so both are binned here;
-            // their stage times add up.
-            StageTimings both;
-            const auto channel = [&](const Pose& pose) {
-                StageTimings t;
-                sonar::SonarFrame line = s.pipeline->ping(pose, stamp, &t);
-                both += t;
-                return line;
-            };
-            auto frame = std::make_shared<sonar::SonarFrame>(sonar::sideScanPing(*s.spec.sss, sonarPose, channel));
-            finish = [frame, both](StageTimings& t) {
-                t = both;
-                return std::move(*frame);
-            };
-        } else {
-            const FlsPipeline::Rendered rendered = s.pipeline->render(sonarPose, stamp);
-            finish = [rendered, pipeline = s.pipeline.get()](StageTimings& t) { return pipeline->bin(rendered, &t); };
-        }
-        // The count is the sonar's, across reconfigurations that rebuild its pipeline.
-        finishOn(s, std::move(d), [finish, spec = s.spec, number = s.pings++](Delivery& out) {
-            sonar::SonarFrame frame = finish(out.timings);
-            frame.pingNumber = number;
-            const auto t0 = Clock::now();
-            protocol::v1::Envelope envelope;
-            envelope.set_request_id(out.requestId);
-            *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, spec);
-            out.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
-            out.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        });
+        if (!s.model) throw std::runtime_error("sonar '" + s.spec.name + "' has no model");
+        // What the stage finishes: the model's binning, then the native frame.
+        // The count is the sonar's, across reconfigurations that rebuild its model.
+        sonar::SonarModel::Finish finish = s.model->render(vehicle * s.spec.mount, stamp);
+        finishOn(s.lane, std::move(d),
+                 [finish = std::move(finish), spec = s.spec, number = s.lane.pings++](Delivery& out) {
+                     sonar::SonarFrame frame = finish(out.timings);
+                     frame.pingNumber = number;
+                     const auto t0 = Clock::now();
+                     protocol::v1::Envelope envelope;
+                     envelope.set_request_id(out.requestId);
+                     *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, spec);
+                     out.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
+                     out.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                 });
     } catch (const std::exception& e) {
         fail(d, e.what());
-        deliver(s, std::move(d));
+        deliver(s.lane, std::move(d));
     }
 }
 
@@ -206,35 +172,28 @@ void RenderThread::apply(const Job& job) {
     d.session = job.session;
     d.requestId = job.requestId;
     d.kind = Delivery::Kind::ConfigApplied;
-    // The last ping's binning reads the pipeline that this may rebuild or retune.
-    s.stage->waitFor(s.binning);
+    // The last ping's binning reads the model that this may rebuild or retune.
+    s.lane.stage->waitFor(s.lane.binning);
     try {
-        if (!s.pipeline || !sonar::sameGeometry(job.spec.fls, s.spec.fls)) {
-            // The old pipeline stays until the new one exists.
-            auto pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, job.spec.fls);
-            s.pipeline = std::move(pipeline);
-        } else {
-            s.pipeline->retune(job.spec.fls);
-        }
-        // Only the head's angles come from the schedule (the ping rate is
-        // SonarSpec::pingRate of the spec in force), so other changes keep the head where it is.
-        if (job.spec.msis && (job.restartScan || !s.scan)) s.scan.emplace(*job.spec.msis);
+        if (s.model)
+            s.model->configure(job.spec, job.restartScan);
+        else
+            s.model = sonar::makeSonarModel(job.spec, resources());
         s.spec = job.spec;
     } catch (const std::exception& e) {
         d.kind = Delivery::Kind::ConfigFailed;
         d.error = std::string("cannot apply the config of '") + s.spec.name + "': " + e.what() +
-                  (s.pipeline ? "; the previous config stays" : "");
+                  (s.model ? "; the previous config stays" : "");
     }
     d.spec = s.spec;
-    deliver(s, std::move(d));
+    deliver(s.lane, std::move(d));
 }
 
 void RenderThread::run(std::promise<void>& ready) {
     try {
         context_ = gl::createContext(config_.backend);
         contextInfo_ = context_->info();
-        for (auto& s : sonars_)
-            s.pipeline = std::make_unique<FlsPipeline>(*context_, scene_, config_.shaderDir, s.spec.fls);
+        for (auto& s : sonars_) s.model = sonar::makeSonarModel(s.spec, resources());
     } catch (...) {
         sonars_.clear();
         heads_.clear();
@@ -306,10 +265,10 @@ void RenderThread::run(std::promise<void>& ready) {
     }
     // GL objects go before the context, once nothing bins with them.
     lock.unlock();
-    for (auto& s : sonars_) s.stage->drain();
-    for (auto& h : heads_) h.stage->drain();
-    for (auto& s : sonars_) s.pipeline.reset();
-    for (auto& h : heads_) h.pipeline.reset();
+    for (auto& s : sonars_) s.lane.stage->drain();
+    for (auto& h : heads_) h.lane.stage->drain();
+    for (auto& s : sonars_) s.model.reset();
+    for (auto& h : heads_) h.beam.reset();
     context_.reset();
 }
 

@@ -19,12 +19,12 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/fls_pipeline.hpp"
 #include "daemon/run_config.hpp"
 #include "gl/headless_context.hpp"
 #include "parallel/ordered_stage.hpp"
 #include "scene/sdf_world.hpp"
-#include "sonar/scan_schedule.hpp"
+#include "sonar/fls/fls_model.hpp"
+#include "sonar/sonar_model.hpp"
 
 namespace sonarsim::daemon {
 
@@ -49,7 +49,7 @@ struct Delivery {
     std::shared_ptr<const sonar::SonarFrame> raw;  // HeadFrame: a device head encodes it itself
     SonarSpec spec;                                // ConfigApplied: the config now in force
     std::string error;                             // *Failed
-    StageTimings timings;
+    sonar::StageTimings timings;
     double encodeMs = 0.0;
 };
 
@@ -96,16 +96,24 @@ private:
         double azimuth = 0.0;      // HeadPing: rad, + starboard
         bool restartScan = false;  // Configure
     };
+    // Bins, encodes and delivers one sonar's (or head's) pings, in order.
+    struct Lane {
+        std::unique_ptr<parallel::OrderedStage> stage = std::make_unique<parallel::OrderedStage>();  // a thread
+        std::uint64_t binning = 0;  // the stage's ticket for its last ping
+        std::uint64_t pings = 0;    // the ping count, across rebuilds of the model
+    };
     struct Sonar {
         SonarSpec spec;
-        std::unique_ptr<FlsPipeline> pipeline;
-        std::uint64_t pings = 0;
+        std::unique_ptr<sonar::SonarModel> model;
         Demand demand;
         std::chrono::steady_clock::time_point lastPing{};
-        std::optional<sonar::ScanSchedule> scan;  // an MSIS: where its head points next
-        // Bins, encodes and delivers this sonar's pings; a unique_ptr, as it holds a thread.
-        std::unique_ptr<parallel::OrderedStage> stage = std::make_unique<parallel::OrderedStage>();
-        std::uint64_t binning = 0;  // the stage's ticket for its last ping
+        Lane lane;
+    };
+    struct Head {
+        std::string name;
+        Pose mount;
+        std::unique_ptr<sonar::FlsModel> beam;  // made at the first ping; each ping gives its own beam
+        Lane lane;
     };
 
     void run(std::promise<void>& ready);
@@ -114,11 +122,12 @@ private:
     void render(std::size_t sonar, const Pose& vehicle, double stamp, Delivery d);
     void apply(const Job& job);
     void renderHead(const Job& job);
-    // Hands `d` to the sink after everything queued before it on `s`.
-    void deliver(Sonar& s, Delivery d);
-    // The same, once `finish` has completed `d` on s's stage (binning,
-    // encoding); what it throws makes `d` a failure. Its ticket is s's last.
-    void finishOn(Sonar& s, Delivery d, std::function<void(Delivery&)> finish);
+    // Hands `d` to the sink after everything queued before it on `lane`.
+    void deliver(Lane& lane, Delivery d);
+    // The same, once `finish` has completed `d` on the lane's stage
+    // (binning, encoding); what it throws makes `d` a failure. Its ticket is the lane's last.
+    void finishOn(Lane& lane, Delivery d, std::function<void(Delivery&)> finish);
+    sonar::RenderResources resources() const;
     // `d` as the failure of what it was to carry.
     void fail(Delivery& d, const std::string& why);
 
@@ -132,7 +141,7 @@ private:
     std::condition_variable wake_;
     std::deque<Job> jobs_;
     std::vector<Sonar> sonars_;
-    std::vector<Sonar> heads_;  // one beam each; rebuilt when a head's beam changes
+    std::vector<Head> heads_;
     Pose vehicle_;
     double stamp_ = 0.0;
     bool stop_ = false;

@@ -91,7 +91,7 @@ void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t he
         },
         io_);
     session->onClosed = [this](std::uint64_t id) { heads_.erase(id); };
-    heads_[session->id()] = session;
+    heads_[session->id()] = HeadLine{head, session};
     session->start();
 }
 
@@ -108,13 +108,20 @@ void Server::stop(std::chrono::seconds deadline) {
     const auto sessions = sessions_;  // a session that ends at once leaves sessions_
     for (const auto& [id, session] : sessions) session->stop(deadline);
     const auto heads = heads_;  // as sessions_: a head that closes leaves heads_
-    for (const auto& [id, head] : heads) head->stop(deadline);
+    for (const auto& [id, line] : heads) line.session->stop(deadline);
 }
 
 std::size_t Server::connections() const {
     const auto connected = [](const auto& s) { return !s.second->isLine(); };
+    const auto headConnected = [](const auto& h) { return !h.second.session->isLine(); };
     return std::size_t(std::count_if(sessions_.begin(), sessions_.end(), connected) +
-                       std::count_if(heads_.begin(), heads_.end(), connected));
+                       std::count_if(heads_.begin(), heads_.end(), headConnected));
+}
+
+std::string Server::headClient(std::size_t head) const {
+    for (auto it = heads_.rbegin(); it != heads_.rend(); ++it)
+        if (it->second.head == head && !it->second.session->isLine()) return it->second.session->peer();
+    return "";
 }
 
 std::optional<std::size_t> Server::sonarNamed(Session& session, std::uint64_t requestId, const std::string& name) {
@@ -333,9 +340,9 @@ void Server::deliver(Delivery d) {
         const auto head = heads_.find(d.session);
         if (head == heads_.end()) return;
         if (d.kind == Delivery::Kind::HeadFrame)
-            head->second->onFrame(*d.raw, d.requestId);
+            head->second.session->onFrame(*d.raw, d.requestId);
         else
-            head->second->onRenderFailed(d.error, d.requestId);
+            head->second.session->onRenderFailed(d.error, d.requestId);
         return;
     }
     auto& sonar = sonars_.at(d.sonar);

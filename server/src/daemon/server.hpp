@@ -42,6 +42,9 @@ public:
     void stop(std::chrono::seconds deadline);
     // TCP connections open: clients' and heads'.
     std::size_t connections() const;
+    // Who last connected to heads[head] over TCP and is still there
+    // (ByteChannel::peer), or "".
+    std::string headClient(std::size_t head) const;
 
 private:
     struct SonarState {
@@ -67,8 +70,12 @@ private:
     RenderThread* renderer_ = nullptr;
     std::vector<SonarState> sonars_;
     std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
-    std::map<std::uint64_t, std::shared_ptr<HeadSession>> heads_;
-    bool stopping_ = false;  // stop() was called: new channels are closed at once
+    struct HeadLine {
+        std::size_t head;  // in config_.heads
+        std::shared_ptr<HeadSession> session;
+    };
+    std::map<std::uint64_t, HeadLine> heads_;  // by session id, so the newest last
+    bool stopping_ = false;                    // stop() was called: new channels are closed at once
     std::uint64_t nextSession_ = 1, accepted_ = 0, framesDropped_ = 0;  // accepted_: connections ever, for Stats
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };

@@ -1,8 +1,10 @@
-// Sends one datagram to one UDP address at a fixed period, for as long as
-// the daemon runs: a device's "I am here" (the Oculus status message).
+// Sends a datagram to one UDP address at a fixed period, for as long as the
+// daemon runs: a device's "I am here" (the Oculus status message). Each is
+// made as it is sent, as it tells the state of the moment.
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -14,14 +16,15 @@ namespace sonarsim::daemon {
 
 class StatusBeacon {
 public:
-    StatusBeacon(asio::io_context& io, std::unique_ptr<io::ByteChannel> channel, std::string datagram,
+    StatusBeacon(asio::io_context& io, std::unique_ptr<io::ByteChannel> channel, std::function<std::string()> datagram,
                  std::chrono::milliseconds period);
 
 private:
     void send();
 
     std::unique_ptr<io::ByteChannel> channel_;
-    std::string datagram_;
+    std::function<std::string()> make_;
+    std::string datagram_;  // the one in flight
     std::chrono::milliseconds period_;
     asio::steady_timer timer_;
 };

@@ -1,6 +1,6 @@
 #include "sonar/sonar_spec.hpp"
 
-#include "sonar/scan_schedule.hpp"
+#include "sonar/msis/scan_schedule.hpp"
 
 namespace sonarsim::sonar {
 

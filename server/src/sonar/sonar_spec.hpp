@@ -6,8 +6,8 @@
 
 #include "geometry/pose.hpp"
 #include "sonar/fls_config.hpp"
-#include "sonar/msis_config.hpp"
-#include "sonar/sss_config.hpp"
+#include "sonar/msis/msis_config.hpp"
+#include "sonar/sss/sss_config.hpp"
 
 namespace sonarsim::sonar {
 

@@ -14,7 +14,7 @@ constexpr std::uint32_t kMainRun = 3;                 // OculusMasterStatusType
 
 }  // namespace
 
-std::string statusDatagram(Model model, const std::string& ipv4) {
+std::string statusDatagram(Model model, const std::string& ipv4, const std::string& connected) {
     StatusMessage s;
     s.head.srcDeviceId = kDeviceId;
     s.head.dstDeviceId = 0xFFFF;
@@ -26,6 +26,11 @@ std::string statusDatagram(Model model, const std::string& ipv4) {
     if (!address) throw std::invalid_argument("oculus status: '" + ipv4 + "' is not a dotted IPv4 address");
     s.ipAddr = *address;
     s.ipMask = {255, 255, 255, 0};
+    if (!connected.empty()) {
+        const auto peer = parseIpv4(connected);
+        if (!peer) throw std::invalid_argument("oculus status: '" + connected + "' is not a dotted IPv4 address");
+        s.connectedIpAddr = *peer;
+    }
     return s.encode();
 }
 

@@ -12,11 +12,13 @@ namespace sonarsim::heads::oculus {
 // "127.0.0.1"): deviceId kDeviceId, deviceType 1 (imaging sonar), the
 // model's partNumber, status 3 (MainRun: master status bits 0-2, no pause,
 // temperature or transmit flags), ipAddr in network byte order, ipMask
-// 255.255.255.0; versions, connectedIpAddr, MAC, temperatures and pressure
-// 0 (not simulated). Its header: oculusId 0x4F53, srcDeviceId kDeviceId,
-// dstDeviceId 0xFFFF (everyone), msgId 0 (Oculus.h names no status id),
-// payloadSize 126. Throws std::invalid_argument for an address that is not
-// four dot-separated decimal numbers 0-255.
-std::string statusDatagram(Model model, const std::string& ipv4);
+// 255.255.255.0, connectedIpAddr the host connected to it (`connected`;
+// 0.0.0.0 when empty, as a head no one is connected to reports); versions,
+// MAC, temperatures and pressure 0 (not simulated). Its header: oculusId
+// 0x4F53, srcDeviceId kDeviceId, dstDeviceId 0xFFFF (everyone), msgId 0
+// (Oculus.h names no status id), payloadSize 126. Throws
+// std::invalid_argument for an address that is not four dot-separated
+// decimal numbers 0-255.
+std::string statusDatagram(Model model, const std::string& ipv4, const std::string& connected = "");
 
 }  // namespace sonarsim::heads::oculus

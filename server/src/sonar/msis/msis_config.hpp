@@ -2,7 +2,7 @@
 // head that a motor turns step by step about the sonar's z axis.
 //
 // A ping is an FLS ping with a single beam (beamConfig), rendered at the
-// sonar pose turned to the head angle (headPose in sonar/scan_schedule.hpp).
+// sonar pose turned to the head angle (headPose in sonar/msis/scan_schedule.hpp).
 // Angles follow the project's conventions: azimuth positive to starboard
 // (clockwise seen from above), 0 = the sonar's x axis (forward).
 #pragma once

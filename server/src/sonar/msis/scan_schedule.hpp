@@ -27,7 +27,7 @@
 #include <cstdint>
 
 #include "geometry/pose.hpp"
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
 
 namespace sonarsim::sonar {
 

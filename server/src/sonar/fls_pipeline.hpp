@@ -1,4 +1,6 @@
-// Wires one FLS to the renderer: pose in, SonarFrame out, with stage timings.
+// Wires one fan of beams (an FlsConfig) to the renderer: pose in, SonarFrame
+// out, with stage timings. Every sonar kind pings through one or more of
+// these (sonar/sonar_model.hpp); it needs a GL context, not the daemon.
 #pragma once
 
 #include <filesystem>
@@ -9,7 +11,7 @@
 #include "scene/sdf_world.hpp"
 #include "sonar/forward_looking_sonar.hpp"
 
-namespace sonarsim::daemon {
+namespace sonarsim::sonar {
 
 struct StageTimings {
     double renderMs = 0.0;
@@ -28,10 +30,10 @@ struct StageTimings {
 class FlsPipeline {
 public:
     FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene, const std::filesystem::path& shaderDir,
-                const sonar::FlsConfig& config);
+                const FlsConfig& config);
 
-    sonar::SonarFrame ping(const Pose& sonarPose, double timestamp, StageTimings* timings = nullptr,
-                           sonar::BinningStats* stats = nullptr);
+    SonarFrame ping(const Pose& sonarPose, double timestamp, StageTimings* timings = nullptr,
+                    BinningStats* stats = nullptr);
 
     // ping() in two halves, for a caller that bins one sonar's ping while
     // it renders another's. render() must run on the GL context's thread;
@@ -43,22 +45,21 @@ public:
         double renderMs = 0.0, readbackMs = 0.0, wallMs = 0.0;
     };
     Rendered render(const Pose& sonarPose, double timestamp);
-    sonar::SonarFrame bin(const Rendered& rendered, StageTimings* timings = nullptr,
-                          sonar::BinningStats* stats = nullptr);
+    SonarFrame bin(const Rendered& rendered, StageTimings* timings = nullptr, BinningStats* stats = nullptr);
 
-    const sonar::ForwardLookingSonar& sonar() const { return sonar_; }
-    // A config of the same geometry, in place (see sonar::sameGeometry).
-    void retune(const sonar::FlsConfig& config) { sonar_.retune(config); }
+    const ForwardLookingSonar& sonar() const { return sonar_; }
+    // A config of the same geometry, in place (see sameGeometry).
+    void retune(const FlsConfig& config) { sonar_.retune(config); }
     // The last G-buffers, one per view, for inspection and tests.
     const std::vector<render::GBuffer>& gbuffers() const { return renderer_.gbuffers(); }
 
 private:
-    sonar::ForwardLookingSonar sonar_;
+    ForwardLookingSonar sonar_;
     render::GBufferRenderer renderer_;
     std::uint64_t pingNumber_ = 0;
 };
 
 // Near and far planes that keep every range in [min, max] inside the frusta.
-render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& config, const std::vector<render::ViewSpec>& views);
+render::ClipPlanes clipPlanesFor(const FlsConfig& config, const std::vector<render::ViewSpec>& views);
 
-}  // namespace sonarsim::daemon
+}  // namespace sonarsim::sonar

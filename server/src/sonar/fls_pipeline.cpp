@@ -1,4 +1,4 @@
-#include "daemon/fls_pipeline.hpp"
+#include "sonar/fls_pipeline.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,9 +6,9 @@
 
 #include "render/shader_program.hpp"
 
-namespace sonarsim::daemon {
+namespace sonarsim::sonar {
 
-render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& c, const std::vector<render::ViewSpec>& views) {
+render::ClipPlanes clipPlanesFor(const FlsConfig& c, const std::vector<render::ViewSpec>& views) {
     // A point at range r lies at depth r / |corner ray| or more; the near
     // plane sits at half that for min_range, but no closer than 5 cm: 24-bit
     // depth then resolves 3 mm at 50 m and 1.2 cm at 100 m (z² / (near · 2²⁴)).
@@ -24,7 +24,7 @@ render::ClipPlanes clipPlanesFor(const sonar::FlsConfig& c, const std::vector<re
 }
 
 FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
-                         const std::filesystem::path& shaderDir, const sonar::FlsConfig& config)
+                         const std::filesystem::path& shaderDir, const FlsConfig& config)
     : sonar_(config, scene.surfaces),
       renderer_(context, scene.root, render::loadGBufferProgram(shaderDir), sonar_.views(),
                 clipPlanesFor(sonar_.config(), sonar_.views())) {}
@@ -39,9 +39,9 @@ FlsPipeline::Rendered FlsPipeline::render(const Pose& sonarPose, double timestam
     return {sonarPose, timestamp, rt.renderMs, rt.readbackMs, wall};
 }
 
-sonar::SonarFrame FlsPipeline::bin(const Rendered& rendered, StageTimings* timings, sonar::BinningStats* stats) {
+SonarFrame FlsPipeline::bin(const Rendered& rendered, StageTimings* timings, BinningStats* stats) {
     const auto t0 = Clock::now();
-    sonar::SonarFrame frame =
+    SonarFrame frame =
         sonar_.makeFrame(renderer_.gbuffers(), rendered.sonarPose, pingNumber_++, rendered.timestamp, stats);
     const double binning = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (timings) {
@@ -53,9 +53,8 @@ sonar::SonarFrame FlsPipeline::bin(const Rendered& rendered, StageTimings* timin
     return frame;
 }
 
-sonar::SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, StageTimings* timings,
-                                    sonar::BinningStats* stats) {
+SonarFrame FlsPipeline::ping(const Pose& sonarPose, double timestamp, StageTimings* timings, BinningStats* stats) {
     return bin(render(sonarPose, timestamp), timings, stats);
 }
 
-}  // namespace sonarsim::daemon
+}  // namespace sonarsim::sonar

@@ -1,4 +1,4 @@
-#include "sonar/scan_schedule.hpp"
+#include "sonar/msis/scan_schedule.hpp"
 
 #include <algorithm>
 #include <cmath>

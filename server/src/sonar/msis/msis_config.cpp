@@ -1,4 +1,4 @@
-#include "sonar/msis_config.hpp"
+#include "sonar/msis/msis_config.hpp"
 
 #include <cmath>
 

@@ -1,9 +1,9 @@
-#include "sonar/sss_config.hpp"
+#include "sonar/sss/sss_config.hpp"
 
 #include <stdexcept>
 
+#include "sonar/msis/scan_schedule.hpp"
 #include "sonar/one_beam_fls.hpp"
-#include "sonar/scan_schedule.hpp"
 
 namespace sonarsim::sonar {
 
