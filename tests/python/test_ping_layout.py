@@ -1,123 +1,65 @@
-"""The Ping360 head's hand-written message layouts, checked against brping's
+"""The Ping heads' message table, server/src/heads/ping/messages.json, checked against brping's
 machine-readable definitions (generated from ping-protocol's JSON).
 
-LAYOUTS restates, from docs/wire-formats.md §1.2-1.3, the
-layout server/src/heads/ping360/ping360_messages.cpp writes and reads. brping
-(bluerobotics-ping 0.2.5) is the oracle: its definitions must agree field
-by field, what it packs must be what the layout gives, and what the layout
-gives must parse in brping to the same fields. Independent of the C++; the
-C++ test carries the captured bytes.
+The C++ codecs are checked against the same table by tests/cpp/test_ping_table.cpp. brping
+(bluerobotics-ping 0.2.5) is the oracle here: its definitions must agree with the table field by
+field, what it packs must be what the table lays out, and what the table lays out must parse in
+brping to the same fields. The C++ test carries the captured bytes.
 """
 
+import json
 import struct
+from pathlib import Path
 
 import pytest
 from brping import PingMessage, PingParser, definitions
 
-# id: (name, fixed-part struct format, field names; a trailing vector or
-# string field takes the rest of the payload)
-LAYOUTS = {
-    1: ("ack", "H", ["acked_id"]),
-    2: ("nack", "H", ["nacked_id", "nack_message"]),
-    4: (
-        "device_information",
-        "BBBBBB",
-        [
-            "device_type",
-            "device_revision",
-            "firmware_version_major",
-            "firmware_version_minor",
-            "firmware_version_patch",
-            "reserved",
-        ],
-    ),
-    5: ("protocol_version", "BBBB", ["version_major", "version_minor", "version_patch", "reserved"]),
-    6: ("general_request", "H", ["requested_id"]),
-    2000: ("set_device_id", "BB", ["id", "reserved"]),
-    2300: (
-        "device_data",
-        "BBHHHHHH",
-        [
-            "mode",
-            "gain_setting",
-            "angle",
-            "transmit_duration",
-            "sample_period",
-            "transmit_frequency",
-            "number_of_samples",
-            "data_length",
-            "data",
-        ],
-    ),
-    2301: (
-        "auto_device_data",
-        "BBHHHHHHBBHH",
-        [
-            "mode",
-            "gain_setting",
-            "angle",
-            "transmit_duration",
-            "sample_period",
-            "transmit_frequency",
-            "start_angle",
-            "stop_angle",
-            "num_steps",
-            "delay",
-            "number_of_samples",
-            "data_length",
-            "data",
-        ],
-    ),
-    2600: ("reset", "BB", ["bootloader", "reserved"]),
-    2601: (
-        "transducer",
-        "BBHHHHHBB",
-        [
-            "mode",
-            "gain_setting",
-            "angle",
-            "transmit_duration",
-            "sample_period",
-            "transmit_frequency",
-            "number_of_samples",
-            "transmit",
-            "reserved",
-        ],
-    ),
-    2602: (
-        "auto_transmit",
-        "BBHHHHHHBB",
-        [
-            "mode",
-            "gain_setting",
-            "transmit_duration",
-            "sample_period",
-            "transmit_frequency",
-            "number_of_samples",
-            "start_angle",
-            "stop_angle",
-            "num_steps",
-            "delay",
-        ],
-    ),
-    2903: ("motor_off", "", []),
+TABLE = json.loads((Path(__file__).resolve().parents[2] / "server/src/heads/ping/messages.json").read_text())
+STRUCT = {"u8": "B", "u16": "H", "u32": "I"}
+
+
+def layout(message):
+    """(name, fixed-part struct format, field names) as brping states them: a vector is its length
+    (a field of its own, name_length) then its items, which take the rest of the payload, as a
+    string does."""
+    fmt, names = "", []
+    for f in message["payload"]:
+        if f["type"] == "vector":
+            fmt += STRUCT[f["sizetype"]]
+            names.append(f"{f['name']}_length")
+        elif f["type"] != "string":
+            fmt += STRUCT[f["type"]]
+        names.append(f["name"])
+    return message["name"], fmt, names
+
+
+MESSAGES = [m for device in TABLE["messages"].values() for m in device]
+LAYOUTS = {m["id"]: layout(m) for m in MESSAGES}
+TAILS = {m["id"]: f["name"] for m in MESSAGES for f in m["payload"] if f["type"] in ("vector", "string")}
+LENGTHS = {f"{name}_length" for name in TAILS.values()}
+# Each message as a brping device of its kind reads it: the common messages and the device's own
+# (brping's payload_dict_all gives some Ping1D ids to other devices' messages).
+DEVICE = {m["id"]: device for device, messages in TABLE["messages"].items() for m in messages}
+DEFINITIONS = {
+    i: {**definitions.payload_dict_common, **getattr(definitions, f"payload_dict_{device}")}
+    for i, device in DEVICE.items()
 }
-# Fixed-part sizes as the reference tables give them.
-FIXED_SIZES = {1: 2, 2: 2, 4: 6, 5: 4, 6: 2, 2000: 2, 2300: 14, 2301: 20, 2600: 2, 2601: 14, 2602: 16, 2903: 0}
-TAILS = {2: "nack_message", 2300: "data", 2301: "data"}
-DEFINITIONS = {**definitions.payload_dict_common, **definitions.payload_dict_ping360}
+
+
+def test_the_table_names_each_id_once():
+    assert len(LAYOUTS) == len(MESSAGES)
 
 
 def sample_values(msg_id):
     """Distinct, in-range values for the fixed fields, and a tail."""
     name, fmt, fields = LAYOUTS[msg_id]
-    fixed = [f for f in fields if f not in ("data", "nack_message")]
+    fixed = [f for f in fields if f not in TAILS.values()]
     tail = b"unknown message id 9" if msg_id == 2 else bytes([0, 7, 128, 255]) if msg_id in TAILS else b""
     values = {}
     for i, (field, code) in enumerate(zip(fixed, fmt)):
-        values[field] = (i + 1) * (37 if code == "H" else 11) % (65536 if code == "H" else 256)
-    if "data_length" in values:
-        values["data_length"] = len(tail)
+        values[field] = (i + 1) * {"B": 11, "H": 37, "I": 100003}[code] % (1 << 8 * struct.calcsize(code))
+        if field in LENGTHS:
+            values[field] = len(tail)
     return values, tail
 
 
@@ -135,11 +77,11 @@ def frame(msg_id, payload, src=1, dst=0):
 @pytest.mark.parametrize("msg_id", sorted(LAYOUTS))
 def test_definitions_agree_with_our_layout(msg_id):
     name, fmt, fields = LAYOUTS[msg_id]
-    d = DEFINITIONS[msg_id]
+    d = DEFINITIONS[msg_id][msg_id]
     assert d["name"] == name
     assert d["format"] == fmt
     assert list(d["field_names"]) == fields
-    assert d["payload_length"] == struct.calcsize("<" + fmt) == FIXED_SIZES[msg_id]
+    assert d["payload_length"] == struct.calcsize("<" + fmt)
 
 
 # brping 0.2.5 cannot make a nack from nothing (PingMessage(2) sets
@@ -148,7 +90,7 @@ def test_definitions_agree_with_our_layout(msg_id):
 @pytest.mark.parametrize("msg_id", sorted(set(LAYOUTS) - {2}))
 def test_brping_packs_what_our_layout_gives(msg_id):
     values, tail = sample_values(msg_id)
-    m = PingMessage(msg_id)
+    m = PingMessage(msg_id, payload_dict=DEFINITIONS[msg_id])
     for field, value in values.items():
         setattr(m, field, value)
     if msg_id in TAILS:
@@ -161,7 +103,7 @@ def test_brping_packs_what_our_layout_gives(msg_id):
 def test_brping_parses_what_our_layout_gives(msg_id):
     """The device's direction: bytes laid out as ours, read by the client."""
     values, tail = sample_values(msg_id)
-    parser = PingParser()
+    parser = PingParser(payload_dict=DEFINITIONS[msg_id])
     results = [parser.parse_byte(b) for b in b"UUU" + frame(msg_id, layout_payload(msg_id, values, tail))]
     assert results[-1] == PingParser.NEW_MESSAGE
     assert results.count(PingParser.NEW_MESSAGE) == 1

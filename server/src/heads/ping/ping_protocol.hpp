@@ -1,7 +1,8 @@
 // The Blue Robotics Ping protocol, shared by the Ping360 and the Ping1D:
 // framing, a resynchronising parser and the common messages (ids 1-999).
 // Each device's own messages live with its head. Pure: no sockets.
-// Layouts and ids: docs/wire-formats.md §1.
+// Layouts and ids: server/src/heads/ping/messages.json, which a test checks
+// these codecs against; docs/wire-formats.md §1 explains them.
 #pragma once
 
 #include <cstddef>

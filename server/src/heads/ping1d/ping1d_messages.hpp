@@ -1,6 +1,7 @@
 // The Ping1D's own Ping protocol messages (ids 1000-1999), over the common
-// framing of heads/ping. Layouts: docs/wire-formats.md §1.5 and ping-protocol
-// src/definitions/ping1d.json; every field little-endian, units as on the wire.
+// framing of heads/ping. Layouts: heads/ping/messages.json (checked by
+// tests/cpp/test_ping_table.cpp), from ping-protocol src/definitions/ping1d.json;
+// docs/wire-formats.md §1.5. Every field little-endian, units as on the wire.
 #pragma once
 
 #include <cstddef>
