@@ -53,6 +53,7 @@ add_library(sonarsim_core STATIC
   src/sonar/presets.cpp
   src/sonar/sample_encoding.cpp
   src/sonar/bottom_detector.cpp
+  src/sonar/first_returns.cpp
   src/acoustics/absorption.cpp
   src/acoustics/sound_speed.cpp
   src/acoustics/beam_pattern.cpp

@@ -110,6 +110,46 @@ def test_a_lockstep_ping_is_the_frame_sonarsimd_once_writes(daemon, sonarsimd, r
     assert frame.orientation_wxyz == pytest.approx((math.cos(pitch), 0, math.sin(pitch), 0))
 
 
+def first_return(line, ranges, threshold=0.5, min_snr_db=10.0, full_snr_db=30.0):
+    """(range, intensity, confidence) of a beam's first return, by the rule protocol/README.md
+    states (1.4), in numpy: the first bin at half the peak, the peak 10 dB over the median."""
+    e = np.where(np.isfinite(line) & (line > 0), line, 0.0).astype(np.float64)
+    peak, noise = e.max(), np.median(e)
+    snr = 10 * math.log10(peak / noise) if noise > 0 else math.inf
+    if peak <= 0 or snr < min_snr_db:
+        return 0.0, 0.0, 0.0
+    level = threshold * peak
+    k = int(np.argmax(e >= level))
+    spacing = ranges[1] - ranges[0]
+    r0, e0 = (ranges[k - 1], e[k - 1]) if k > 0 else (ranges[0] - spacing, 0.0)
+    r = r0 + (level - e0) / (e[k] - e0) * (ranges[k] - r0)
+    if k == 0:
+        r = max(r, ranges[0] - spacing / 2)
+    end = k
+    while end < len(e) and e[end] >= level:
+        end += 1
+    later = e[end:][e[end:] >= level]
+    alone = max(0.0, 1 - (later.max() if later.size else 0.0) / e[k:end].max())
+    sure = min(max((snr - min_snr_db) / (full_snr_db - min_snr_db), 0.0), 1.0)
+    return r, line[k], sure * alone
+
+
+def test_each_beam_carries_its_first_return_by_the_stated_rule(daemon):
+    with sonarsim.Client(daemon()) as c:
+        assert "frame.first_returns" in c.info.capabilities
+        frame = c.ping()
+    returns = frame.first_returns
+    assert returns is not None and returns.ranges.shape == (frame.beams,)
+    expected = np.array([first_return(frame.data[b], frame.ranges) for b in range(frame.beams)])
+    np.testing.assert_allclose(returns.ranges, expected[:, 0], rtol=0, atol=1e-4)
+    np.testing.assert_allclose(returns.intensities, expected[:, 1], rtol=1e-6)
+    np.testing.assert_allclose(returns.confidences, expected[:, 2], rtol=0, atol=1e-5)
+    # The demo's seabed and objects are in view of most beams, at ranges inside the window.
+    found = returns.confidences > 0
+    assert found.sum() > frame.beams // 2
+    assert np.all((returns.ranges[found] >= frame.ranges[0] - frame.bin_length / 2) & (returns.ranges[found] <= 50.0))
+
+
 def test_lockstep_is_byte_identical_across_daemons(daemon):
     poses = [((0, 0, 5), (0, 0, 0)), ((3, -2, 4), (0, 0.1, 0.4)), ((-5, 1, 6), (0.05, 0, -0.3))]
 

@@ -97,6 +97,10 @@ def test_a_full_turn_steps_the_head_and_shows_the_posts_where_they_stand(msis):
         assert f.orientation_wxyz == pytest.approx((1, 0, 0, 0))
         if sees_what_geometry_says(f, head):
             checked.append(round(math.degrees(float(f.azimuths[0])) / 1.8))
+            # Its one beam's first return: none where no bin is lit, else not before the first lit bin.
+            (r,), (confidence,) = f.first_returns.ranges, f.first_returns.confidences
+            lit = first_return(f)
+            assert (r, confidence) == (0, 0) if lit is None else r >= lit - f.bin_length
     assert len(checked) > 150
     for x, y in INNER_RING:  # every post of the inner ring is seen on its own bearing
         assert (

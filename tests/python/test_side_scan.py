@@ -133,6 +133,7 @@ def test_a_hard_cut_beam_meets_the_seabed_between_its_edges_with_the_grazing_law
             assert window(f.data[beam], r, r + 1) == pytest.approx(expected, rel=0.005), (beam, r)
     # A flat seabed is symmetric about the track: port and starboard are mirror images.
     np.testing.assert_allclose(f.data[0], f.data[1], rtol=1e-5, atol=0)
+    assert f.first_returns is None  # a side-scan's frames carry none
 
 
 @pytest.mark.parametrize("altitude", [3.0, 5.0, 8.0])

@@ -5,8 +5,8 @@ serial line; ``read_frame`` reads the files ``sonarsimd --once`` writes.
 """
 
 from sonarsim.client import Client, ServerError, decode_frame, pose3
-from sonarsim.frame import Frame
+from sonarsim.frame import FirstReturns, Frame
 from sonarsim.frame_file import read_frame
 from sonarsim.wire import ProtocolError
 
-__all__ = ["Client", "Frame", "ProtocolError", "ServerError", "decode_frame", "pose3", "read_frame"]
+__all__ = ["Client", "FirstReturns", "Frame", "ProtocolError", "ServerError", "decode_frame", "pose3", "read_frame"]

@@ -24,7 +24,7 @@ import numpy as np
 
 from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
-from sonarsim.frame import Frame
+from sonarsim.frame import FirstReturns, Frame
 
 DEFAULT_URL = "tcp://127.0.0.1:4750"
 
@@ -120,6 +120,16 @@ def decode_frame(m: pb.SonarFrame) -> Frame:
         top = 65535.0 if width == 2 else 255.0
         db = m.db_min + codes / top * (m.db_max - m.db_min)
         data = np.where(codes > 0, 10.0 ** (db / 10.0), 0.0).astype(np.float32)
+    first_returns = None
+    returns = (m.first_return_ranges, m.first_return_intensities, m.first_return_confidences)
+    if any(returns):
+        if any(len(r) != m.beams for r in returns):
+            raise wire.ProtocolError(
+                pb.ERROR_CODE_MALFORMED_MESSAGE,
+                f"frame first returns: {[len(r) for r in returns]} ranges, intensities and confidences "
+                f"for {m.beams} beams",
+            )
+        first_returns = FirstReturns(*(np.asarray(r, dtype=np.float32) for r in returns))
     p, q = m.sonar_pose.position, m.sonar_pose.orientation
     return Frame(
         data=data,
@@ -136,6 +146,7 @@ def decode_frame(m: pb.SonarFrame) -> Frame:
         sonar=m.sonar,
         frequency=m.frequency,
         codes=codes,
+        first_returns=first_returns,
     )
 
 

@@ -8,6 +8,16 @@ import numpy as np
 
 
 @dataclass(frozen=True)
+class FirstReturns:
+    """Per beam, its first echo (protocol 1.4; an FLS's and an MSIS's frames): range 0 and
+    confidence 0 where a beam has none."""
+
+    ranges: np.ndarray  # m, along each beam
+    intensities: np.ndarray  # echo energy of the return's first bin, linear (as an f32 frame's data)
+    confidences: np.ndarray  # 0..1
+
+
+@dataclass(frozen=True)
 class Frame:
     """One ping. Angles in radians, ranges in metres (protocol/README.md)."""
 
@@ -25,6 +35,7 @@ class Frame:
     sonar: str = ""  # the sonar's name; "" in files from --once
     frequency: float = 0.0  # Hz
     codes: np.ndarray | None = field(default=None, compare=False)  # u8/u16/f32_db samples as sent, else None
+    first_returns: FirstReturns | None = field(default=None, compare=False)  # None: the frame carries none
 
     @property
     def beams(self) -> int:

@@ -125,7 +125,7 @@ void RenderThread::renderHead(const Job& job) {
         if (h.beam)
             h.beam->configure(job.spec, false);
         else
-            h.beam = std::make_unique<sonar::FlsModel>(job.spec, resources());
+            h.beam = std::make_unique<sonar::FlsModel>(job.spec, resources(), false);
         const Pose head = sonar::headPose(*job.vehicle * h.mount, job.azimuth);
         sonar::SonarModel::Finish finish = h.beam->render(head, job.stamp);
         finishOn(h.lane, std::move(d), [finish = std::move(finish), number = h.lane.pings++](Delivery& out) {

@@ -160,7 +160,7 @@ v1::Envelope Server::serverInfo() const {
     info.set_protocol_minor(protocol::kProtocolMinor);
     info.set_server_version(SONARSIM_VERSION);
     for (const char* c : {"lockstep", "stream.realtime", "stream.fast", "config.set", "pose.mount", "dtype.f32",
-                          "dtype.u16", "dtype.u8", "dtype.f32_db", "sonar.msis", "sonar.sss"})
+                          "dtype.u16", "dtype.u8", "dtype.f32_db", "sonar.msis", "sonar.sss", "frame.first_returns"})
         info.add_capabilities(c);
     if (!config_.token.empty()) info.add_capabilities("auth.token");
     for (const auto& s : sonars_) *info.add_sonars() = native::toMessage(s.spec);

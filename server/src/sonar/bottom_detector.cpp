@@ -9,14 +9,23 @@ namespace sonarsim::sonar {
 
 namespace {
 
-double clean(float e) { return std::isfinite(e) && e > 0.0f ? double(e) : 0.0; }
+// NaN, infinite and negative samples carry no echo.
+float clean(float e) { return e > 0.0f && e < INFINITY ? e : 0.0f; }
 
-double median(std::vector<double> values) {
-    const std::size_t n = values.size();
-    std::nth_element(values.begin(), values.begin() + n / 2, values.end());
-    const double upper = values[n / 2];
-    if (n % 2 == 1) return upper;
-    return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + n / 2));
+// The median of the `n` clean samples at `energy`, `zeros` of them 0. Most
+// of a beam is empty water, so the zeros are counted rather than sorted.
+double median(const float* energy, std::size_t n, std::size_t zeros) {
+    if (2 * zeros > n) return 0.0;
+    std::vector<double> positive;
+    positive.reserve(n - zeros);
+    for (std::size_t i = 0; i < n; ++i)
+        if (const float v = clean(energy[i]); v > 0.0f) positive.push_back(v);
+    // In ascending order the zeros come first: the upper middle value is positive[n / 2 − zeros].
+    const auto upper = positive.begin() + std::ptrdiff_t(n / 2 - zeros);
+    std::nth_element(positive.begin(), upper, positive.end());
+    if (n % 2 == 1) return *upper;
+    const double lower = upper == positive.begin() ? 0.0 : *std::max_element(positive.begin(), upper);
+    return 0.5 * (*upper + lower);
 }
 
 }  // namespace
@@ -26,32 +35,41 @@ std::optional<BottomEcho> detectBottom(const std::vector<float>& energy, const s
     if (energy.size() != ranges.size())
         throw std::invalid_argument("detectBottom: " + std::to_string(energy.size()) + " energies for " +
                                     std::to_string(ranges.size()) + " bin ranges");
-    const std::size_t n = energy.size();
-    if (n == 0) return std::nullopt;
-    std::vector<double> e(n);
-    std::transform(energy.begin(), energy.end(), e.begin(), clean);
+    return detectBottom(energy.data(), ranges.data(), energy.size(), s);
+}
 
-    const double peak = *std::max_element(e.begin(), e.end());
-    const double noise = median(e);
+std::optional<BottomEcho> detectBottom(const float* energy, const float* ranges, std::size_t n,
+                                       const BottomDetectorSettings& s) {
+    if (n == 0) return std::nullopt;
+    float peakSample = 0.0f;
+    std::size_t zeros = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = clean(energy[i]);
+        peakSample = std::max(peakSample, v);
+        zeros += v == 0.0f;
+    }
+    const double peak = peakSample;
     if (!(peak > 0.0)) return std::nullopt;
+    const double noise = median(energy, n, zeros);
     const double snrDb = noise > 0.0 ? 10.0 * std::log10(peak / noise) : INFINITY;
     if (snrDb < s.minSnrDb) return std::nullopt;
 
+    const auto e = [energy](std::size_t i) { return double(clean(energy[i])); };
     const double level = s.threshold * peak;
-    const auto first = std::find_if(e.begin(), e.end(), [&](double v) { return v >= level; });
-    const std::size_t k = std::size_t(first - e.begin());
+    std::size_t k = 0;
+    while (e(k) < level) ++k;  // the peak is at or above the level
     std::size_t end = k;
     double echoPeak = 0.0;
-    for (; end < n && e[end] >= level; ++end) echoPeak = std::max(echoPeak, e[end]);
+    for (; end < n && e(end) >= level; ++end) echoPeak = std::max(echoPeak, e(end));
     double other = 0.0;
     for (std::size_t i = end; i < n; ++i)
-        if (e[i] >= level) other = std::max(other, e[i]);
+        if (e(i) >= level) other = std::max(other, e(i));
 
     const double spacing = n > 1 ? double(ranges[1]) - double(ranges[0]) : 0.0;
     const double centre = ranges[k];
-    const double before = k > 0 ? e[k - 1] : 0.0;
+    const double before = k > 0 ? e(k - 1) : 0.0;
     const double previousCentre = k > 0 ? double(ranges[k - 1]) : centre - spacing;
-    double range = previousCentre + (level - before) / (e[k] - before) * (centre - previousCentre);
+    double range = previousCentre + (level - before) / (e(k) - before) * (centre - previousCentre);
     if (k == 0) range = std::max(range, centre - spacing / 2.0);
 
     const double sure = std::clamp((snrDb - s.minSnrDb) / (s.fullSnrDb - s.minSnrDb), 0.0, 1.0);

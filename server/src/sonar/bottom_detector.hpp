@@ -46,5 +46,8 @@ struct BottomEcho {
 // when the two differ in size.
 std::optional<BottomEcho> detectBottom(const std::vector<float>& energy, const std::vector<float>& ranges,
                                        const BottomDetectorSettings& settings = {});
+// The same over `n` samples and bin centres in place (a beam of a frame).
+std::optional<BottomEcho> detectBottom(const float* energy, const float* ranges, std::size_t n,
+                                       const BottomDetectorSettings& settings = {});
 
 }  // namespace sonarsim::sonar

@@ -292,6 +292,11 @@ v1::SonarFrame toMessage(const sonar::SonarFrame& f, const sonar::SonarSpec& spe
     m.set_db_min(c.dbMin);
     m.set_db_max(c.dbMax);
     m.set_data(sonar::encodeSamples(f.data, c.sampleType, c.dbMin, c.dbMax));
+    for (const auto& r : f.firstReturns) {
+        m.add_first_return_ranges(r.range);
+        m.add_first_return_intensities(r.intensity);
+        m.add_first_return_confidences(r.confidence);
+    }
     return m;
 }
 
