@@ -19,6 +19,8 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only
 
 # Every device head's codec: one folder each under src/heads/.
 file(GLOB SONARSIM_HEAD_SOURCES CONFIGURE_DEPENDS src/heads/*/*.cpp)
+# Every kind of head the daemon serves, and their one registration (head_kinds.cpp).
+file(GLOB SONARSIM_HEAD_KIND_SOURCES CONFIGURE_DEPENDS src/daemon/head_kinds/*.cpp)
 
 # Everything but the GL context. It calls GL functions, but links no GL
 # library: each executable brings its own (libOpenGL for EGL, or libOSMesa,
@@ -71,7 +73,9 @@ add_library(sonarsim_core STATIC
   src/daemon/render_thread.cpp
   src/daemon/session.cpp
   src/daemon/head_session.cpp
-  src/daemon/head_factory.cpp
+  src/daemon/head_kind.cpp
+  src/daemon/config_fields.cpp
+  ${SONARSIM_HEAD_KIND_SOURCES}
   src/daemon/status_beacon.cpp
   src/daemon/discovery_responder.cpp
   src/daemon/server.cpp

@@ -364,8 +364,8 @@ Ping360Result timePing360(const scene::Scene& world, const daemon::RunConfig& rc
     beam.bins = 1200;
     beam.minRange = 0.0;
     beam.maxRange = range;
-    const daemon::HeadSpec head;  // the daemon's default dB window
-    p360::Ping360Head device(beam, head.dbMin, head.dbMax);
+    // A dB window as a config's default is (-100 to -20 dB); the timing does not depend on it.
+    p360::Ping360Head device(beam, -100.0, -20.0);
     // The sample period that gives `range` over 1200 samples: R = sp · 25 ns · n · c / 2.
     const int samplePeriod = int(std::lround(2.0 * range / (25e-9 * beam.bins * beam.soundSpeed)));
     sonar::FlsPipeline pipeline(context, world, rc.shaderDir, beam);

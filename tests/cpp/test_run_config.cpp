@@ -338,3 +338,30 @@ TEST(RunConfig, PosesParseInMetresAndDegrees) {
     c.vehiclePose = daemon::parsePose("nan,0,0,0,0,0", "--pose");
     EXPECT_THROW(daemon::validate(c), ConfigError);
 }
+
+// Every registered head kind: found by its type, and each key of another
+// kind's refused on it with the kinds that take the key named.
+TEST(RunConfig, EachHeadKindTakesItsOwnKeysAndNamesTheOwnersOfOthers) {
+    const auto& kinds = daemon::headKinds();
+    ASSERT_EQ(kinds.size(), 4u);
+    for (const daemon::HeadKind* kind : kinds) {
+        EXPECT_EQ(&daemon::headKind(kind->type(), "type"), kind);
+        const auto own = kind->keys();
+        for (const daemon::HeadKind* other : kinds)
+            for (const auto& key : other->keys()) {
+                if (std::count(own.begin(), own.end(), key)) continue;
+                std::string owners;
+                for (const daemon::HeadKind* k : kinds) {
+                    const auto keys = k->keys();
+                    if (std::count(keys.begin(), keys.end(), key))
+                        owners += std::string(owners.empty() ? "" : " or ") + k->type();
+                }
+                EXPECT_EQ(
+                    yamlError("scene: x.sdf\nheads: [{type: " + std::string(kind->type()) + ", " + key + ": 1}]\n"),
+                    "FILE: heads[0]." + key + ": applies to type " + owners + ", not " + kind->type());
+            }
+    }
+    EXPECT_EQ(yamlError("scene: x.sdf\nheads: [{type: ping1d, colour: red}]\n"),
+              "FILE: heads[0].colour: unknown key (expected name, type, mount, listen, timing, baud, discovery, "
+              "db_min, db_max, model, status, send_to, talker, offset, rate, max_range)");
+}

@@ -21,7 +21,6 @@
 
 #include <unistd.h>
 
-#include "daemon/head_factory.hpp"
 #include "daemon/run_config.hpp"
 #include "heads/native/native_codec.hpp"
 #include "heads/oculus/oculus_head.hpp"
@@ -396,7 +395,7 @@ inline void runConfig(std::string_view text) {
         return;
     }
     // A config that validates starts: each of its heads can be built.
-    for (const auto& head : config.heads) daemon::makeHead(head);
+    for (const auto& head : config.heads) head.kind->make(head);
 }
 
 // ---- the scene loader (scene/sdf_world): SceneError is the only refusal

@@ -12,11 +12,8 @@
 #include <unistd.h>
 
 #include "daemon/cli.hpp"
-#include "daemon/discovery_responder.hpp"
-#include "daemon/head_factory.hpp"
 #include "daemon/render_thread.hpp"
 #include "daemon/server.hpp"
-#include "daemon/status_beacon.hpp"
 #include "io/listeners.hpp"
 #include "output/fan_image.hpp"
 #include "output/npy_writer.hpp"
@@ -118,10 +115,10 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
         }));
         std::cout << "listening on " << listeners.back()->address() << "\n";
     }
-    std::vector<std::unique_ptr<daemon::StatusBeacon>> beacons;
+    std::vector<std::shared_ptr<void>> served;  // what the head kinds serve besides their lines
     for (std::size_t h = 0; h < config.heads.size(); ++h) {
         const daemon::HeadSpec& head = config.heads[h];
-        const std::string label = "head '" + head.name + "' (" + daemon::headDescription(head) + ")";
+        const std::string label = "head '" + head.name + "' (" + head.kind->describe(head) + ")";
         for (const auto& url : head.listen) {
             const io::Endpoint at = io::parseEndpoint(url);
             const bool paced = at.kind == io::Endpoint::Kind::Pty;  // a serial port paces itself
@@ -131,25 +128,8 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
                 io::PtyHangups::Reported));
             std::cout << label << " on " << listeners.back()->address() << "\n";
         }
-        if (head.kind == daemon::HeadKind::Oculus && !head.status.empty()) {
-            beacons.push_back(std::make_unique<daemon::StatusBeacon>(
-                io, io::openUdpSender(io, io::parseEndpoint(head.status)),
-                [&server, &head, h] { return daemon::oculusStatus(head, server->headClient(h)); },
-                std::chrono::seconds(1)));
-            std::cout << label << " sends its status to " << head.status << " every second\n";
-        }
-        if (!head.sendTo.empty()) {
-            server->acceptHead(io::openUdpSender(io, io::parseEndpoint(head.sendTo)), h, false);
-            std::cout << label << " sends to " << head.sendTo << "\n";
-        }
-    }
-    for (const auto& head : config.heads) {
-        if (head.discovery.empty()) continue;
-        const io::Endpoint at = io::parseEndpoint(head.discovery);
-        listeners.push_back(io::listen(io, at, [host = at.host](std::unique_ptr<io::ByteChannel> c) {
-            std::make_shared<daemon::DiscoveryResponder>(std::move(c), host)->start();
-        }));
-        std::cout << "head '" << head.name << "' answers discovery on " << listeners.back()->address() << "\n";
+        daemon::HeadServing serving{io, *server, h, label, listeners, served};
+        head.kind->serve(head, serving);
     }
     for (const auto& s : config.sonars) {
         std::cout << "sonar '" << s.name << "': ";

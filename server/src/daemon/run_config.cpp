@@ -10,8 +10,7 @@
 
 #include "acoustics/decibels.hpp"
 #include "acoustics/sound_speed.hpp"
-#include "heads/nmea0183/nmea_sentences.hpp"
-#include "heads/oculus/oculus_model.hpp"
+#include "daemon/config_fields.hpp"
 #include "io/endpoint.hpp"
 #include "sonar/presets.hpp"
 
@@ -24,21 +23,6 @@ namespace {
 
 Pose poseFromRpyDeg(double x, double y, double z, double r, double p, double yaw) {
     return Pose(x, y, z, deg2rad(r), deg2rad(p), deg2rad(yaw));
-}
-
-template <typename T>
-T scalar(const YAML::Node& node, const std::string& key) {
-    try {
-        return node.as<T>();
-    } catch (const YAML::Exception&) {
-        throw ConfigError(key + ": expected a " + (std::is_integral_v<T> ? "whole number" : "number") + ", got '" +
-                          YAML::Dump(node) + "'");
-    }
-}
-
-std::string text(const YAML::Node& node, const std::string& key) {
-    if (!node.IsScalar()) throw ConfigError(key + ": expected a string, got '" + YAML::Dump(node) + "'");
-    return node.as<std::string>();
 }
 
 Pose yamlPose(const YAML::Node& node, const std::string& key) {
@@ -282,23 +266,37 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
     return spec;
 }
 
-HeadKind parseHeadType(const std::string& type, const std::string& field) {
-    for (const HeadKind k : {HeadKind::Ping360, HeadKind::Ping1D, HeadKind::Oculus, HeadKind::Nmea0183})
-        if (type == headTypeName(k)) return k;
-    throw ConfigError(field + ": expected ping360, ping1d, oculus or nmea0183, got '" + type + "'");
+// A key of another type's is a mistake worth naming, not a no-op.
+[[noreturn]] void refuseHeadKey(const HeadKind& kind, const std::string& key, const std::string& field) {
+    std::string owners;
+    std::vector<std::string> all{"name", "type", "mount", "listen", "timing", "baud"};
+    for (const HeadKind* k : headKinds()) {
+        for (const auto& own : k->keys()) {
+            if (own == key) owners += std::string(owners.empty() ? "" : " or ") + k->type();
+            if (!std::count(all.begin(), all.end(), own)) all.push_back(own);
+        }
+    }
+    if (!owners.empty()) throw ConfigError(field + ": applies to type " + owners + ", not " + kind.type());
+    std::string expected;
+    for (const auto& k : all) expected += (expected.empty() ? "" : ", ") + k;
+    throw ConfigError(field + ": unknown key (expected " + expected + ")");
 }
 
 HeadSpec readHead(const YAML::Node& node, const std::string& at) {
     if (!node.IsMap()) throw ConfigError(at + ": expected a map");
     HeadSpec head;
+    // The type first: what the other keys mean depends on it.
+    head.kind = node["type"] ? &headKind(text(node["type"], at + ".type"), at + ".type") : headKinds().front();
+    head.options = head.kind->defaults();
+    const std::vector<std::string> own = head.kind->keys();
     for (const auto& kv : node) {
         const auto key = kv.first.as<std::string>();
         const YAML::Node& v = kv.second;
         const std::string field = at + "." + key;
-        if (key == "name")
+        if (key == "type")
+            continue;
+        else if (key == "name")
             head.name = text(v, field);
-        else if (key == "type")
-            head.kind = parseHeadType(text(v, field), field);
         else if (key == "mount")
             head.mount = yamlPose(v, field);
         else if (key == "listen") {
@@ -306,155 +304,31 @@ HeadSpec readHead(const YAML::Node& node, const std::string& at) {
                 for (const auto& url : v) head.listen.push_back(text(url, field));
             else
                 head.listen.push_back(text(v, field));
-        } else if (key == "discovery")
-            head.discovery = text(v, field);
-        else if (key == "timing") {
+        } else if (key == "timing") {
             const std::string t = text(v, field);
             if (t != "realistic" && t != "fast")
                 throw ConfigError(field + ": expected realistic or fast, got '" + t + "'");
             head.realisticTiming = t == "realistic";
         } else if (key == "baud")
             head.baud = scalar<unsigned>(v, field);
-        else if (key == "db_min")
-            head.dbMin = scalar<double>(v, field);
-        else if (key == "db_max")
-            head.dbMax = scalar<double>(v, field);
-        else if (key == "model")
-            head.model = text(v, field);
-        else if (key == "status")
-            head.status = text(v, field);
-        else if (key == "send_to")
-            head.sendTo = text(v, field);
-        else if (key == "talker")
-            head.talker = text(v, field);
-        else if (key == "offset")
-            head.offset = scalar<double>(v, field);
-        else if (key == "rate")
-            head.rate = scalar<double>(v, field);
-        else if (key == "max_range")
-            head.maxRange = scalar<double>(v, field);
+        else if (std::count(own.begin(), own.end(), key))
+            head.kind->readKey(*head.options, key, v, field);
         else
-            throw ConfigError(field +
-                              ": unknown key (expected name, type, mount, listen, discovery, timing, baud, "
-                              "db_min, db_max, model, status, send_to, talker, offset, rate, max_range)");
+            refuseHeadKey(*head.kind, key, field);
     }
-    // A key of another type's is a mistake worth naming, not a no-op.
-    const std::map<std::string, std::vector<HeadKind>> only = {
-        {"discovery", {HeadKind::Ping360}},
-        {"db_min", {HeadKind::Ping360, HeadKind::Ping1D}},
-        {"db_max", {HeadKind::Ping360, HeadKind::Ping1D}},
-        {"model", {HeadKind::Oculus}},
-        {"status", {HeadKind::Oculus}},
-        {"send_to", {HeadKind::Nmea0183}},
-        {"talker", {HeadKind::Nmea0183}},
-        {"offset", {HeadKind::Nmea0183}},
-        {"rate", {HeadKind::Nmea0183}},
-        {"max_range", {HeadKind::Nmea0183}},
-    };
-    for (const auto& kv : node) {
-        const auto it = only.find(kv.first.as<std::string>());
-        if (it == only.end() || std::count(it->second.begin(), it->second.end(), head.kind)) continue;
-        std::string types;
-        for (const HeadKind k : it->second) types += std::string(types.empty() ? "" : " or ") + headTypeName(k);
-        throw ConfigError(at + "." + it->first + ": applies to type " + types + ", not " + headTypeName(head.kind));
-    }
-    if (head.name.empty()) head.name = headTypeName(head.kind);
-    if (head.kind == HeadKind::Oculus && head.listen.empty()) head.listen.push_back("tcp://127.0.0.1:52100");
+    if (head.name.empty()) head.name = head.kind->type();
+    if (head.listen.empty()) head.listen = head.kind->defaultListen();
     return head;
 }
 
-void checkReach(const io::Endpoint& endpoint, const std::string& url, bool allowRemote, const std::string& field) {
-    const bool network = endpoint.kind == io::Endpoint::Kind::Tcp || endpoint.kind == io::Endpoint::Kind::Udp;
-    if (network && !io::isLoopback(endpoint.host) && !allowRemote)
-        throw ConfigError(field + ": " + url +
-                          " is reachable beyond this machine; pass --allow-remote "
-                          "(or allow_remote: true) to serve it");
-}
-
-io::Endpoint endpointAt(const std::string& url, const std::string& field) {
-    try {
-        return io::parseEndpoint(url);
-    } catch (const std::invalid_argument& e) {
-        throw ConfigError(field + ": " + e.what());
-    }
-}
-
 void validateHead(const HeadSpec& h, const std::string& at, bool allowRemote) {
-    using Kind = io::Endpoint::Kind;
-    const bool nmea = h.kind == HeadKind::Nmea0183;
-    if (h.listen.empty() && !(nmea && !h.sendTo.empty()))
-        throw ConfigError(at + ".listen: a " + std::string(headLabel(h.kind)) + " needs a line: " +
-                          (nmea ? "tcp://, udp://, serial:// or pty:// (or send_to)" : "udp://, serial:// or pty://"));
-    for (const auto& url : h.listen) {
-        const io::Endpoint endpoint = endpointAt(url, at + ".listen");
-        const bool tcp = endpoint.kind == Kind::Tcp;
-        if (h.kind == HeadKind::Oculus && !tcp)
-            throw ConfigError(at + ".listen: " + url + ": an Oculus is served on tcp://");
-        if ((h.kind == HeadKind::Ping360 || h.kind == HeadKind::Ping1D) && tcp)
-            throw ConfigError(at + ".listen: " + url + ": a " + headLabel(h.kind) +
-                              " is served on udp://, serial:// or pty://");
-        checkReach(endpoint, url, allowRemote, at + ".listen");
-    }
-    // Each of these is a UDP address the daemon sends to or answers on.
-    for (const auto& [key, url] : {std::pair<const char*, const std::string&>{"discovery", h.discovery},
-                                   {"status", h.status},
-                                   {"send_to", h.sendTo}}) {
-        if (url.empty() || (std::string(key) == "status" && h.kind != HeadKind::Oculus)) continue;
-        const io::Endpoint endpoint = endpointAt(url, at + "." + key);
-        if (endpoint.kind != Kind::Udp) throw ConfigError(at + "." + key + ": " + url + ": expected a udp:// address");
-        if (std::string(key) != "discovery" && endpoint.port == 0)
-            throw ConfigError(at + "." + key + ": " + url + ": needs a port to send to");
-        checkReach(endpoint, url, allowRemote, at + "." + key);
-    }
+    h.kind->validate(h, at, allowRemote);
     if (h.baud < 300 || h.baud > 4000000)
         throw ConfigError(at + ".baud: must be within [300, 4000000], got " + std::to_string(h.baud));
     if (!isFinite(h.mount)) throw ConfigError(at + ".mount: must be finite (got NaN or infinity)");
-    if (!(std::isfinite(h.dbMin) && std::isfinite(h.dbMax) && h.dbMax > h.dbMin))
-        throw ConfigError(at + ".db_max: must be finite and above db_min");
-    try {
-        heads::oculus::parseModel(h.model);
-    } catch (const std::invalid_argument& e) {
-        throw ConfigError(at + ".model: " + e.what());
-    }
-    if (!heads::nmea0183::isTalker(h.talker))
-        throw ConfigError(at + ".talker: expected two capital letters (SD: sounder), got '" + h.talker + "'");
-    if (!(std::isfinite(h.offset) && std::abs(h.offset) <= 100.0))
-        sonar::failField(at + ".offset", "must be within [-100, 100] m", h.offset);
-    if (!(h.rate >= sonar::FlsLimits::kMinPingRate && h.rate <= sonar::FlsLimits::kMaxPingRate))
-        sonar::failField(at + ".rate", "must be within [0.001, 1000] Hz", h.rate);
-    if (h.maxRange && !(*h.maxRange >= 1.0 && *h.maxRange <= sonar::FlsLimits::kMaxRange))
-        sonar::failField(at + ".max_range", "must be within [1, 1000] m", *h.maxRange);
 }
 
 }  // namespace
-
-const char* headTypeName(HeadKind kind) {
-    switch (kind) {
-        case HeadKind::Ping360:
-            return "ping360";
-        case HeadKind::Ping1D:
-            return "ping1d";
-        case HeadKind::Oculus:
-            return "oculus";
-        case HeadKind::Nmea0183:
-            return "nmea0183";
-    }
-    return "?";
-}
-
-const char* headLabel(HeadKind kind) {
-    switch (kind) {
-        case HeadKind::Ping360:
-            return "Ping360";
-        case HeadKind::Ping1D:
-            return "Ping1D";
-        case HeadKind::Oculus:
-            return "Oculus";
-        case HeadKind::Nmea0183:
-            return "NMEA 0183 depth sounder";
-    }
-    return "?";
-}
 
 void loadConfigFile(const fs::path& file, RunConfig& c) {
     YAML::Node root;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "acoustics/material.hpp"
+#include "daemon/head_kind.hpp"
 #include "gl/headless_context.hpp"
 #include "sonar/sonar_spec.hpp"
 
@@ -17,38 +18,6 @@ namespace sonarsim::daemon {
 inline constexpr const char* kDefaultListen = "tcp://127.0.0.1:4750";
 
 using sonar::SonarSpec;
-
-// The device heads the daemon emulates (server/src/heads/).
-enum class HeadKind { Ping360, Ping1D, Oculus, Nmea0183 };
-
-// The config's `type:` for a kind, and its name in log lines.
-const char* headTypeName(HeadKind kind);
-const char* headLabel(HeadKind kind);
-
-// An emulated device head, on the lines it listens on.
-struct HeadSpec {
-    HeadKind kind = HeadKind::Ping360;
-    std::string name;  // a config file's default: the type's name
-    Pose mount;        // head (FLU, angle 0 forward) in the vehicle body (FLU)
-    // ping360, ping1d: udp://, serial:// or pty://; oculus: tcp:// (52100 when
-    // none is given); nmea0183: any of tcp://, udp://, serial://, pty://
-    std::vector<std::string> listen;
-    std::string discovery;  // ping360: udp://HOST:30303: answer discovery for this head's UDP port; "" = none
-    double dbMin = -100.0;  // ping360, ping1d: dB at intensity 0
-    double dbMax = -20.0;   // dB at intensity 255
-    // Realistic: a reply waits for the motor (a Ping360's 6 ms a gradian),
-    // the echo (2R/c) and the line (10 bits a byte at `baud` on a pty; a
-    // serial port paces itself). Fast: as soon as it is rendered.
-    bool realisticTiming = true;
-    unsigned baud = 115200;                        // the line rate a pty is paced at
-    std::string model = "m750d";                   // oculus: m750d or m1200d
-    std::string status = "udp://127.0.0.1:52102";  // oculus: where the status datagrams go, once a second; "" = none
-    std::string sendTo;         // nmea0183: udp://HOST:PORT the sentences are also sent to (by convention port 10110)
-    std::string talker = "SD";  // nmea0183: talker id
-    double offset = 0.0;        // nmea0183: m, DPT offset (+ transducer to waterline, − transducer to keel)
-    double rate = 1.0;          // nmea0183: Hz, sentences a second
-    std::optional<double> maxRange;  // nmea0183: m, the depth sounded (DPT's maximum range); unset: the beam's
-};
 
 struct RunConfig {
     std::filesystem::path scene;

@@ -5,7 +5,6 @@
 #include <iostream>
 #include <limits>
 
-#include "daemon/head_factory.hpp"
 #include "heads/native/native_codec.hpp"
 
 namespace sonarsim::daemon {
@@ -85,7 +84,7 @@ void Server::acceptHead(std::unique_ptr<io::ByteChannel> channel, std::size_t he
     if (stopping_) return channel->close();
     const HeadSpec& spec = config_.heads.at(head);
     auto session = std::make_shared<HeadSession>(
-        nextSession_++, std::move(channel), makeHead(spec), headTiming(spec, paced),
+        nextSession_++, std::move(channel), spec.kind->make(spec), headTiming(spec, paced),
         [this, head](std::uint64_t id, std::uint64_t order, const sonar::FlsConfig& fan, double azimuth) {
             renderer_->requestHeadPing(id, order, head, fan, azimuth);
         },

@@ -3,31 +3,27 @@
 namespace sonarsim::sonar {
 
 SssModel::SssModel(const SonarSpec& spec, const RenderResources& resources)
-    : resources_(resources),
-      spec_(spec),
-      pipeline_(std::make_unique<FlsPipeline>(resources.context, resources.scene, resources.shaderDir, spec.fls)) {}
+    : channel_(spec, resources, false), config_(spec.sss.value()) {}
 
 SonarModel::Finish SssModel::render(const Pose& sonarPose, double stamp) {
     StageTimings both;
     const auto channel = [&](const Pose& pose) {
         StageTimings t;
-        SonarFrame line = pipeline_->ping(pose, stamp, &t);
+        SonarFrame line = channel_.render(pose, stamp)(t);
         both += t;
         return line;
     };
-    auto frame = std::make_shared<SonarFrame>(sideScanPing(spec_.sss.value(), sonarPose, channel));
+    auto frame = std::make_shared<SonarFrame>(sideScanPing(config_, sonarPose, channel));
     return [frame, both](StageTimings& t) {
         t = both;
         return std::move(*frame);
     };
 }
 
-void SssModel::configure(const SonarSpec& spec, bool) {
-    if (sameGeometry(spec.fls, spec_.fls))
-        pipeline_->retune(spec.fls);
-    else
-        pipeline_ = std::make_unique<FlsPipeline>(resources_.context, resources_.scene, resources_.shaderDir, spec.fls);
-    spec_ = spec;
+void SssModel::configure(const SonarSpec& spec, bool restartScan) {
+    const SssConfig next = spec.sss.value();
+    channel_.configure(spec, restartScan);
+    config_ = next;
 }
 
 }  // namespace sonarsim::sonar

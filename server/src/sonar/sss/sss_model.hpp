@@ -1,7 +1,8 @@
 // A side-scan sonar: its two channels rendered one after the other on one
-// pipeline at the vehicle pose of the ping, and put in one frame.
+// beam's pipeline at the vehicle pose of the ping, and put in one frame.
 #pragma once
 
+#include "sonar/fls/fls_model.hpp"
 #include "sonar/sonar_model.hpp"
 #include "sonar/sss/sss_config.hpp"
 
@@ -16,9 +17,8 @@ public:
     void configure(const SonarSpec& spec, bool restartScan) override;
 
 private:
-    RenderResources resources_;
-    SonarSpec spec_;
-    std::unique_ptr<FlsPipeline> pipeline_;
+    FlsModel channel_;  // one channel's beam; a side-scan reports no first returns
+    SssConfig config_;
 };
 
 }  // namespace sonarsim::sonar

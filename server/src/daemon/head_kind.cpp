@@ -1,0 +1,32 @@
+#include "daemon/head_kind.hpp"
+
+#include <stdexcept>
+
+#include "sonar/fls_config.hpp"
+
+namespace sonarsim::daemon {
+
+void HeadKind::readKey(HeadOptions&, const std::string& key, const YAML::Node&, const std::string&) const {
+    throw std::logic_error(std::string("head type ") + type() + " lists no key '" + key + "'");
+}
+
+const HeadKind& headKind(const std::string& type, const std::string& field) {
+    std::string types;
+    const auto& kinds = headKinds();
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
+        if (type == kinds[i]->type()) return *kinds[i];
+        types += std::string(i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + kinds[i]->type();
+    }
+    throw sonar::ConfigError(field + ": expected " + types + ", got '" + type + "'");
+}
+
+HeadTiming headTiming(const HeadSpec& spec, bool paced) {
+    HeadTiming timing;
+    if (!spec.realisticTiming) return timing;
+    timing.turnTime = spec.kind->turnTime(spec);
+    timing.echo = true;
+    timing.lineRate = paced ? spec.baud / 10.0 : 0.0;
+    return timing;
+}
+
+}  // namespace sonarsim::daemon
