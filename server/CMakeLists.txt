@@ -80,6 +80,7 @@ add_library(sonarsim_core STATIC
   src/daemon/discovery_responder.cpp
   src/daemon/server.cpp
   ${SONARSIM_HEAD_SOURCES}
+  src/native/native_codec.cpp
   src/io/endpoint.cpp
   src/io/listeners.cpp
 )

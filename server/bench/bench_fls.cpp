@@ -347,7 +347,7 @@ const char* const kPing360Stages[] = {"render", "readback", "binning", "encoding
 constexpr int kGradians = 400;
 constexpr int kPing360Warmup = 20, kPing360Sweeps = 2;
 constexpr double kPing360TargetMs = 1.0;  // end to end, median, 2 CPU cores, llvmpipe
-constexpr double kPaperMsisBeamMs = 8.5;  // the seed paper, per MSIS beam, on a GPU
+constexpr double kPaperMsisBeamMs = 8.5;  // Cerqueira et al., per MSIS beam, on a GPU
 
 struct Ping360Result {
     double range;      // m, the beam's max range
@@ -599,9 +599,8 @@ int main(int argc, char** argv) {
            << kPing360Sweeps << " full sweeps of " << kGradians << " pings after " << kPing360Warmup
            << " warm-up. End to end is the pipeline's total plus encoding.\n\n"
            << "Target: end to end ≤ " << kPing360TargetMs
-           << " ms median on 2 CPU cores with llvmpipe (the seed "
-              "paper took "
-           << kPaperMsisBeamMs << " ms per MSIS beam on a GPU).\n\n"
+           << " ms median on 2 CPU cores with llvmpipe (Cerqueira et al. took " << kPaperMsisBeamMs
+           << " ms per MSIS beam on a GPU).\n\n"
            << "Compute time only: the daemon's realistic timing (motor step, the 2R/c listen, the line rate) is not "
               "included here.\n";
         for (const auto& r : ping360) {

@@ -36,7 +36,7 @@ TEST(Absorption, FrancoisGarrisonMatchesItsCheckValues) {
             << c.t << " °C, " << c.s << " ppt, " << c.fKHz << " kHz";
 }
 
-// The seed's unit test (docs/cerqueira.md §5): 700 kHz, 20 °C, 35 ppt, pH 8.1, 1 m → 0.0247 Np/m.
+// The Cerqueira simulator's unit test (docs/cerqueira.md §5): 700 kHz, 20 °C, 35 ppt, pH 8.1, 1 m → 0.0247 Np/m.
 TEST(Absorption, AinslieMcColmGivesTheSeedsValue) {
     const double dbPerM = ainslieMcColmDbPerKm(700e3, water(20, 35, 1, 8.1)) / 1000.0;
     EXPECT_NEAR(dbPerMetreToNepersPerMetre(dbPerM), 0.0247, 0.00005);

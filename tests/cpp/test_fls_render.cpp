@@ -311,12 +311,12 @@ TEST(FlsRender, TheContextReportsARealRendererAndVersion) {
     EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(info.version[0]))) << info.version;
 }
 
-// ---- the seed's formula (preset cerqueira2016) ------------------------------
+// ---- the Cerqueira simulator's formula (preset cerqueira2016) ------------------------------
 
 namespace {
 
 // The value of the bin at 10.05 m (bins of 0.1 m from 0) of a plate facing
-// the sonar, its face at 10.05 m, under the seed's formula.
+// the sonar, its face at 10.05 m, under the Cerqueira simulator's formula.
 double seedBinAt10m(double size, double reflectivity, bool absorption) {
     sonar::FlsConfig c;
     c.fovHorizontal = c.apertureVertical = deg2rad(4.0);  // cos ψ ≥ cos 2.8° = 0.9988 on the plate
@@ -341,7 +341,7 @@ TEST(SeedFormula, ABinIsTheMeanSigmoidOfItsPixelsWhateverTheTargetsSize) {
     // sigmoid(x) = 1 / (1 + e^{−18 (x − 2/3)}); intensity = |cos ψ| · reflectance.
     EXPECT_NEAR(seedBinAt10m(0.4, 1.0, false), 1.0 / (1.0 + std::exp(-18.0 / 3.0)), 2e-4);  // 0.99753
     EXPECT_NEAR(seedBinAt10m(0.4, 0.5, false), 1.0 / (1.0 + std::exp(3.0)), 1e-3);          // 0.04743
-    // The seed's defect (e): the mean throws the area away, so a plate of 4× the area is no brighter.
+    // The Cerqueira simulator's defect (e): the mean throws the area away, so a plate of 4× the area is no brighter.
     EXPECT_NEAR(seedBinAt10m(0.2, 1.0, false), seedBinAt10m(0.4, 1.0, false), 2e-4);
     // Its absorption: Ainslie–McColm at 300 kHz, 25 °C, no salt, pH 8: 0.00201 Np/m (docs/cerqueira.md §5),
     // so the intensity at 10.05 m is e^{−2 · 0.00201 · 10.05} = 0.9604.

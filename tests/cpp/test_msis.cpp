@@ -278,7 +278,7 @@ TEST(MsisSchedule, MaxPingRateCapsTheRate) {
     ScanSchedule s(c);
     EXPECT_NEAR(s.interval(1), 0.1, 1e-12);
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(s.next().time, 0.1 * k, 1e-12);
-    // The seed's MSIS at 50 m: 2 · 50 / 1500 = 66.7 ms, which is also the 15 Hz cap.
+    // The Cerqueira simulator's MSIS at 50 m: 2 · 50 / 1500 = 66.7 ms, which is also the 15 Hz cap.
     EXPECT_NEAR(ScanSchedule(MsisConfig{}).at(200).time, 200.0 / 15.0, 1e-9);
     // Ping360 preset: 66.7 ms echo + 6 ms a gradian, below the cap: 400 pings in 29.07 s.
     EXPECT_NEAR(ScanSchedule(sonar::ping360Config()).at(400).time, 400 * (100.0 / 1500.0 + 0.006), 1e-9);

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon/run_config.hpp"
-#include "heads/native/native_codec.hpp"
+#include "native/native_codec.hpp"
 #include "sonar/sss/sss_config.hpp"
 #include "test_support.hpp"
 
@@ -32,7 +32,7 @@ daemon::RunConfig loadYaml(const std::string& text) {
 std::string invalidMessage(const std::function<void()>& f) {
     try {
         f();
-    } catch (const heads::native::InvalidMessage& e) {
+    } catch (const native::InvalidMessage& e) {
         EXPECT_EQ(e.code(), v1::ERROR_CODE_INVALID_CONFIG);
         return e.what();
     }
@@ -502,7 +502,7 @@ TEST(SssYaml, KeysOfOtherKindsAndBadValuesAreNamed) {
 
 TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     const sonar::SonarSpec spec = sssSpec();
-    const v1::SonarConfig m = heads::native::toMessage(spec);
+    const v1::SonarConfig m = native::toMessage(spec);
     EXPECT_EQ(m.type(), v1::SONAR_TYPE_SSS);
     EXPECT_EQ(m.beams(), 2u);                 // port and starboard, as its frames have
     EXPECT_DOUBLE_EQ(m.fov(), deg2rad(1.0));  // each beam's horizontal width
@@ -510,7 +510,7 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     ASSERT_TRUE(m.has_tilt());
     EXPECT_DOUBLE_EQ(m.tilt(), deg2rad(20.0));
     EXPECT_FALSE(m.has_step());
-    EXPECT_FALSE(heads::native::toMessage(sonar::SonarSpec{}).has_tilt());
+    EXPECT_FALSE(native::toMessage(sonar::SonarSpec{}).has_tilt());
 
     v1::SonarConfig update;
     update.set_tilt(deg2rad(10));
@@ -520,7 +520,7 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     update.set_bins(300);
     update.set_max_range(30);
     update.set_gain_db(-3);
-    const sonar::SonarSpec applied = heads::native::applyConfig(spec, update);
+    const sonar::SonarSpec applied = native::applyConfig(spec, update);
     ASSERT_TRUE(applied.sss);
     EXPECT_DOUBLE_EQ(applied.sss->tilt, deg2rad(10));
     EXPECT_DOUBLE_EQ(applied.sss->horizontalBeamwidth, deg2rad(0.5));
@@ -532,12 +532,12 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     EXPECT_DOUBLE_EQ(applied.fls.apertureVertical, deg2rad(60));
     EXPECT_EQ(applied.fls.bins, 300);
     EXPECT_DOUBLE_EQ(applied.fls.gainDb, -3);
-    EXPECT_DOUBLE_EQ(heads::native::toMessage(applied).tilt(), deg2rad(10));
+    EXPECT_DOUBLE_EQ(native::toMessage(applied).tilt(), deg2rad(10));
 
     const auto refused = [&](const sonar::SonarSpec& s, const std::function<void(v1::SonarConfig&)>& set) {
         v1::SonarConfig u;
         set(u);
-        return invalidMessage([&] { heads::native::applyConfig(s, u); });
+        return invalidMessage([&] { native::applyConfig(s, u); });
     };
     EXPECT_EQ(refused(spec, [](auto& u) { u.set_beams(1); }),
               "beams: an sss has two beams (port and starboard), got 1");
@@ -567,7 +567,7 @@ TEST(SssNative, AFrameGivesEachBeamItsSideAndTheTiltAsItsElevation) {
         return f;
     };
     const sonar::SonarFrame frame = sonar::sideScanPing(*spec.sss, Pose(), channel);
-    const v1::SonarFrame m = heads::native::toMessage(frame, spec);
+    const v1::SonarFrame m = native::toMessage(frame, spec);
     EXPECT_EQ(m.beams(), 2u);
     EXPECT_EQ(m.bins(), 2u);
     ASSERT_EQ(m.beam_azimuths_size(), 2);

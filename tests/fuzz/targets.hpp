@@ -22,10 +22,10 @@
 #include <unistd.h>
 
 #include "daemon/run_config.hpp"
-#include "heads/native/native_codec.hpp"
 #include "heads/oculus/oculus_head.hpp"
 #include "heads/ping1d/ping1d_head.hpp"
 #include "heads/ping360/ping360_head.hpp"
+#include "native/native_codec.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
 #include "sonar/msis/msis_config.hpp"
@@ -66,7 +66,7 @@ inline std::filesystem::path scratchFile(const std::string& name, std::string_vi
     return file;
 }
 
-// ---- native framing (protocol/cpp) and the server's envelope decoding (heads/native)
+// ---- native framing (protocol/cpp) and the server's envelope decoding (native/)
 
 // What a decoder made of a stream: each frame's payload, or the code of its error.
 using Outcome = std::vector<std::variant<std::string, int>>;
@@ -124,7 +124,6 @@ inline bool samePose(const protocol::v1::Pose3& a, const protocol::v1::Pose3& b)
 // What the server does with one payload (daemon/server.cpp): InvalidMessage is its only refusal.
 inline void serveEnvelope(const std::string& payload) {
     namespace v1 = protocol::v1;
-    namespace native = heads::native;
     v1::Envelope m;
     try {
         m = protocol::parseEnvelope(payload);

@@ -19,7 +19,7 @@ struct Water {
 double francoisGarrisonDbPerKm(double frequency, const Water& water);
 
 // Ainslie & McColm (1998), J. Acoust. Soc. Am. 103(3):1671: the simplified
-// form of the same three terms, in dB/km. The seed's implementation uses it
+// form of the same three terms, in dB/km. The Cerqueira simulator's implementation uses it
 // (docs/cerqueira.md §5); here it is the cross-check of Francois–Garrison.
 double ainslieMcColmDbPerKm(double frequency, const Water& water);
 

@@ -12,8 +12,8 @@
 namespace sonarsim::acoustics {
 
 // How a frame is made of the G-buffer. Physical: the model of MODEL.md.
-// Cerqueira2016: the seed paper's formula, to compare with it (MODEL.md,
-// "The seed's formula"); the physical terms are then not used.
+// Cerqueira2016: Cerqueira et al.'s formula, to compare with it (MODEL.md,
+// "The Cerqueira simulator's formula"); the physical terms are then not used.
 enum class EchoLaw { Physical, Cerqueira2016 };
 
 // "physical" or "cerqueira2016"; throws std::invalid_argument naming the choices.

@@ -1,7 +1,7 @@
-// The seed paper's echo formula (Cerqueira et al. 2017; docs/cerqueira.md §2.2
+// Cerqueira et al.'s echo formula (Cerqueira et al. 2017; docs/cerqueira.md §2.2
 // and §4), kept to compare with the paper. Not physical: a bin is the mean,
 // not the sum, of its pixels, so a target's size does not change its
-// brightness. MODEL.md, "The seed's formula".
+// brightness. MODEL.md, "The Cerqueira simulator's formula".
 #pragma once
 
 #include <cmath>

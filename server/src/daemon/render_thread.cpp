@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "heads/native/native_codec.hpp"
+#include "native/native_codec.hpp"
 #include "sonar/msis/scan_schedule.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
@@ -155,7 +155,7 @@ void RenderThread::render(std::size_t index, const Pose& vehicle, double stamp, 
                      const auto t0 = Clock::now();
                      protocol::v1::Envelope envelope;
                      envelope.set_request_id(out.requestId);
-                     *envelope.mutable_sonar_frame() = heads::native::toMessage(frame, spec);
+                     *envelope.mutable_sonar_frame() = native::toMessage(frame, spec);
                      out.frame = std::make_shared<const std::string>(protocol::encodeFrame(envelope));
                      out.encodeMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
                  });

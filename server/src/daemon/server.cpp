@@ -5,12 +5,11 @@
 #include <iostream>
 #include <limits>
 
-#include "heads/native/native_codec.hpp"
+#include "native/native_codec.hpp"
 
 namespace sonarsim::daemon {
 
 using Clock = std::chrono::steady_clock;
-namespace native = heads::native;
 
 namespace {
 

@@ -60,7 +60,7 @@ struct FlsConfig {
     double soundSpeed = acoustics::kSoundSpeedSeawater;  // m/s
     std::optional<RenderSize> renderSize;                // per view; automatic when empty
     std::optional<int> views;  // views the field is split into; automatic (≤ 90° each) when empty
-    // The seed's FLS example configuration (docs/cerqueira.md) runs at 350 kHz.
+    // The Cerqueira simulator's FLS example configuration (docs/cerqueira.md) runs at 350 kHz.
     double frequency = 350e3;   // Hz, carrier
     double gainDb = 0.0;        // applied to the echo energy
     std::uint64_t seed = 0;     // for speckle and noise (acoustics)

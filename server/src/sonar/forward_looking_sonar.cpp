@@ -54,7 +54,7 @@ std::vector<acoustics::SurfaceLaw> surfaceLaws(const std::vector<acoustics::Mate
     return laws;
 }
 
-// The seed's absorption: Ainslie–McColm in Np/m (docs/cerqueira.md §5), or none.
+// The Cerqueira simulator's absorption: Ainslie–McColm in Np/m (docs/cerqueira.md §5), or none.
 double cerqueiraAlpha(const FlsConfig& c) {
     if (!c.acoustics.absorption) return 0.0;
     return acoustics::dbPerMetreToNepersPerMetre(acoustics::ainslieMcColmDbPerKm(c.frequency, c.acoustics.water) /
@@ -177,7 +177,7 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
         if (speckle) speckleCells_->factorsBeams(speckle_, share.firstBeam, share.endBeam);
     });
     if (seed) {
-        // The seed's gain: ×2g for g in [0, 1], clipped at 1; gain_db 0 is its default g = ½.
+        // The Cerqueira simulator's gain: ×2g for g in [0, 1], clipped at 1; gain_db 0 is its default g = ½.
         means_->finish(f.data);
         const double gain = acoustics::dbToPowerRatio(config_.gainDb);
         for (float& v : f.data) v = static_cast<float>(std::min(1.0, v * gain));

@@ -62,9 +62,9 @@ private:
     std::vector<std::vector<float>> directions_;
     std::optional<SpeckleAccumulator> speckleCells_;
     std::vector<float> speckle_;
-    // The seed's formula only (acoustics::EchoLaw::Cerqueira2016).
+    // The Cerqueira simulator's formula only (acoustics::EchoLaw::Cerqueira2016).
     std::optional<MeanAccumulator> means_;
-    double cerqueiraAlpha_ = 0.0;  // Np/m, Ainslie–McColm as the seed computed it
+    double cerqueiraAlpha_ = 0.0;  // Np/m, Ainslie–McColm as the Cerqueira simulator computed it
 };
 
 }  // namespace sonarsim::sonar

@@ -8,12 +8,12 @@ namespace sonarsim::sonar {
 
 namespace {
 
-// The seed (Cerqueira et al. 2017; docs/cerqueira.md):
+// Cerqueira et al. 2017 (docs/cerqueira.md):
 // - FLS 120° × 20°, 256 beams, 500 bins, 50 m: the paper's FLS experiment (§0);
 // - MSIS: MsisConfig's defaults are already the paper's (§6);
 // - 1497 m/s: Rock base-types' speed of sound, which the decode used (§4);
 // - 300 kHz, 25 °C, salinity 0, pH 8: the orogen tasks' attenuation defaults (§5);
-// - bins from 0 m: the seed's bins span [0, range] (§4).
+// - bins from 0 m: the Cerqueira simulator's bins span [0, range] (§4).
 void cerqueira2016(SonarSpec& spec) {
     auto& a = spec.fls.acoustics;
     a.law = acoustics::EchoLaw::Cerqueira2016;

@@ -8,7 +8,7 @@
 
 namespace sonarsim::sonar {
 
-// cerqueira2016 (an FLS or an MSIS): the seed paper's setup and its echo
+// cerqueira2016 (an FLS or an MSIS): Cerqueira et al.'s setup and its echo
 // formula (acoustics::EchoLaw::Cerqueira2016), to compare with the paper.
 // ping360 (an MSIS): the Blue Robotics Ping360 (ping360Config() below).
 // oculus_m750d_lf, oculus_m750d_hf, oculus_m1200d_lf, oculus_m1200d_hf,

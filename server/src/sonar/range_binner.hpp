@@ -204,7 +204,7 @@ struct Surfaces {
         if (!(surface >= 0.0f) || i >= laws->size()) return std::numeric_limits<double>::quiet_NaN();
         return (*laws)[i].patchEnergy(cosIncidence, solidAngle);
     }
-    // The surface's Lambert μ (the seed's "reflectance"); NaN for an index the scene never gave.
+    // The surface's Lambert μ (the Cerqueira simulator's "reflectance"); NaN for an index the scene never gave.
     double lambertMu(float surface) const {
         if (!laws) return surface;
         const auto i = static_cast<std::size_t>(surface);
@@ -213,7 +213,7 @@ struct Surfaces {
     }
 };
 
-// The seed paper's bins (acoustics/cerqueira.hpp): per beam × bin, the sum
+// Cerqueira et al.'s bins (acoustics/cerqueira.hpp): per beam × bin, the sum
 // of the sigmoid of each tap's intensity over the taps whose centre range
 // falls in it, and their count; finish() writes the mean (0 where none
 // fell). Fixed point, as BinAccumulator.
@@ -237,7 +237,7 @@ BinningStats accumulate(const render::GBuffer& gbuffer, const std::vector<PixelT
 BinningStats accumulate(const render::GBuffer& gbuffer, const PixelTap* first, const PixelTap* last,
                         BinAccumulator& bins, const Surfaces& surfaces, const SpeckleField* field,
                         SpeckleAccumulator* speckle);
-// Adds each tap's sigmoid of the seed's intensity (α in Np/m) to the cell of its centre range.
+// Adds each tap's sigmoid of the Cerqueira simulator's intensity (α in Np/m) to the cell of its centre range.
 void accumulateCerqueira(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, const RangeWindow& window,
                          double alphaNepersPerMetre, MeanAccumulator& means, const Surfaces& surfaces = {});
 

@@ -28,11 +28,11 @@ struct MsisLimits {
 // sweeps sectorStart → sectorStop and back, and so on.
 enum class ScanMode { Continuous, Sector };
 
-// Defaults: the MSIS experiment of the seed paper (Cerqueira et al. 2017,
+// Defaults: the MSIS experiment of Cerqueira et al. (Cerqueira et al. 2017,
 // §IV; docs/cerqueira.md §0 and §6): a 3° × 35° beam,
 // 500 bins, a 360° scan with a motor step of 1.8° (the orogen
 // ScanningSonarTask defaults: motor_step 1.8°, continuous = true), and the
-// orogen range of 50 m. The seed states no carrier for the MSIS: 300 kHz
+// orogen range of 50 m. Cerqueira et al. state no carrier for the MSIS: 300 kHz
 // is orogen's default frequency (docs/cerqueira.md §5). It models no motor
 // time either, so motorStepTime is 0 (set it for a real head).
 struct MsisConfig {

@@ -16,6 +16,6 @@ sonars:
     min_range: 0.5
     max_range: 50
     sound_speed: 1500
-    frequency: 350000     # Hz; the seed's FLS example (docs/cerqueira.md)
+    frequency: 350000     # Hz; the Cerqueira simulator's FLS example (docs/cerqueira.md)
     max_ping_rate: 15     # Hz; c / 2R allows 15
     dtype: f32

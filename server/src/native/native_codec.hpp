@@ -8,7 +8,7 @@
 #include "sonar/sonar_spec.hpp"
 #include "sonarsim.pb.h"
 
-namespace sonarsim::heads::native {
+namespace sonarsim::native {
 
 namespace v1 = ::sonarsim::v1;
 
@@ -41,4 +41,4 @@ v1::SonarFrame toMessage(const sonar::SonarFrame& frame, const sonar::SonarSpec&
 
 v1::DataType toMessage(sonar::SampleType type);
 
-}  // namespace sonarsim::heads::native
+}  // namespace sonarsim::native

@@ -1,4 +1,4 @@
-// The native head's pure codec, the listen URLs, and the CRC's two paths.
+// The native protocol's codec over the internal frame, the listen URLs, and the CRC's two paths.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -7,13 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "heads/native/native_codec.hpp"
 #include "io/endpoint.hpp"
+#include "native/native_codec.hpp"
 #include "sonar/sample_encoding.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 using namespace sonarsim;
-namespace native = heads::native;
 namespace v1 = sonarsim::v1;
 
 namespace {

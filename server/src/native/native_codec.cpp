@@ -1,4 +1,4 @@
-#include "heads/native/native_codec.hpp"
+#include "native/native_codec.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include "acoustics/decibels.hpp"
 #include "sonar/sample_encoding.hpp"
 
-namespace sonarsim::heads::native {
+namespace sonarsim::native {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the wire is little-endian; add byte swapping");
 
@@ -300,4 +300,4 @@ v1::SonarFrame toMessage(const sonar::SonarFrame& f, const sonar::SonarSpec& spe
     return m;
 }
 
-}  // namespace sonarsim::heads::native
+}  // namespace sonarsim::native
