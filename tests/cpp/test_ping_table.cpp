@@ -264,12 +264,14 @@ TEST(PingTable, EachCodecEncodesAndDecodesTheTablesLayout) {
         const std::string payload = pack(m, values);
         EXPECT_EQ(codec->second.encode(values), payload) << m.at("name");
         EXPECT_EQ(codec->second.decode(payload), values) << m.at("name");
-        if (fixedSize(m) > 0)
-            EXPECT_THROW(codec->second.decode(payload.substr(0, fixedSize(m) - 1)), ping::LayoutError) << m.at("name");
+        if (fixedSize(m) == 0) continue;
+        EXPECT_THROW(codec->second.decode(payload.substr(0, fixedSize(m) - 1)), ping::LayoutError) << m.at("name");
     }
 }
 
 TEST(PingTable, Ping1dNamesEachIdAsTheTableDoes) {
-    for (const auto& [id, m] : table())
-        if (id < ping360::id::SetDeviceId) EXPECT_EQ(ping1d::messageName(id), m.at("name").get<std::string>()) << id;
+    for (const auto& [id, m] : table()) {
+        if (id >= ping360::id::SetDeviceId) continue;  // the Ping360's own
+        EXPECT_EQ(ping1d::messageName(id), m.at("name").get<std::string>()) << id;
+    }
 }
