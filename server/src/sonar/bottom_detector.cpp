@@ -57,7 +57,8 @@ std::optional<BottomEcho> detectBottom(const float* energy, const float* ranges,
     const auto e = [energy](std::size_t i) { return double(clean(energy[i])); };
     const double level = s.threshold * peak;
     std::size_t k = 0;
-    while (e(k) < level) ++k;  // the peak is at or above the level
+    while (k < n && e(k) < level) ++k;
+    if (k == n) return std::nullopt;  // a threshold above 1: no bin reaches it
     std::size_t end = k;
     double echoPeak = 0.0;
     for (; end < n && e(end) >= level; ++end) echoPeak = std::max(echoPeak, e(end));
