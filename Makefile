@@ -8,7 +8,8 @@
 #               a window with a display, else out/demo_fls.png;
 #               DEMO=demo_msis for the scanning sonar in a grid of posts,
 #               DEMO=demo_oculus for the manifold through an Oculus M750d,
-#               DEMO=demo_sss for a side-scan pass along it
+#               DEMO=demo_sss for a side-scan pass along it,
+#               DEMO=demo_mbes for a multibeam survey over it
 #   make test   build, check the formatting, then run every C++ (ctest) and
 #               Python (pytest) test
 #   make format apply clang-format (.clang-format) and ruff (ruff.toml) to

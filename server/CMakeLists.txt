@@ -19,6 +19,8 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)  # standalone Asio, header-only
 
 # Every device head's codec: one folder each under src/heads/.
 file(GLOB SONARSIM_HEAD_SOURCES CONFIGURE_DEPENDS src/heads/*/*.cpp)
+# Every sonar kind: one folder each under src/sonar/, registered in sonar_kinds.cpp.
+file(GLOB SONARSIM_SONAR_KIND_SOURCES CONFIGURE_DEPENDS src/sonar/*/*.cpp)
 # Every kind of head the daemon serves, and their one registration (head_kinds.cpp).
 file(GLOB SONARSIM_HEAD_KIND_SOURCES CONFIGURE_DEPENDS src/daemon/head_kinds/*.cpp)
 
@@ -43,15 +45,12 @@ add_library(sonarsim_core STATIC
   src/sonar/beam_lut.cpp
   src/sonar/range_binner.cpp
   src/sonar/forward_looking_sonar.cpp
-  src/sonar/msis/msis_config.cpp
-  src/sonar/sss/sss_config.cpp
-  src/sonar/msis/scan_schedule.cpp
   src/sonar/sonar_spec.cpp
   src/sonar/fls_pipeline.cpp
-  src/sonar/sonar_models.cpp
-  src/sonar/fls/fls_model.cpp
-  src/sonar/msis/msis_model.cpp
-  src/sonar/sss/sss_model.cpp
+  src/sonar/field_table.cpp
+  src/sonar/sonar_kind.cpp
+  src/sonar/sonar_kinds.cpp
+  ${SONARSIM_SONAR_KIND_SOURCES}
   src/sonar/presets.cpp
   src/sonar/sample_encoding.cpp
   src/sonar/bottom_detector.cpp

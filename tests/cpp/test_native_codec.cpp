@@ -9,6 +9,7 @@
 
 #include "io/endpoint.hpp"
 #include "native/native_codec.hpp"
+#include "sonar/msis/msis_kind.hpp"
 #include "sonar/sample_encoding.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
@@ -180,9 +181,7 @@ TEST(NativeHead, AcousticTermsGoBothWaysAndBadOnesAreNamed) {
 }
 
 TEST(NativeHead, AnMsisConfigCarriesItsScanAndKeepsOneBeam) {
-    sonar::SonarSpec spec;
-    spec.msis = sonar::MsisConfig{};
-    spec.fls = sonar::beamConfig(*spec.msis);
+    const sonar::SonarSpec spec = sonar::msisSpec(sonar::MsisConfig{});
     const auto m = native::toMessage(spec);
     EXPECT_EQ(m.type(), v1::SONAR_TYPE_MSIS);
     EXPECT_EQ(m.beams(), 1u);
@@ -198,13 +197,14 @@ TEST(NativeHead, AnMsisConfigCarriesItsScanAndKeepsOneBeam) {
     update.set_sector_start(-0.5);
     update.set_sector_stop(0.5);
     update.set_gain_db(3.0);
-    EXPECT_TRUE(native::setsScan(update));
+    EXPECT_TRUE(native::restartsScan(spec, update));
     const auto applied = native::applyConfig(spec, update);
-    ASSERT_TRUE(applied.msis);
-    EXPECT_DOUBLE_EQ(applied.msis->beamWidth, deg2rad(2.0));
-    EXPECT_DOUBLE_EQ(applied.msis->maxRange, 20.0);
-    EXPECT_EQ(applied.msis->mode, sonar::ScanMode::Sector);
-    EXPECT_DOUBLE_EQ(applied.msis->sectorStop, 0.5);
+    ASSERT_EQ(applied.kind, &sonar::msisKind());
+    const sonar::MsisConfig scan = sonar::msisConfig(applied);
+    EXPECT_DOUBLE_EQ(scan.beamWidth, deg2rad(2.0));
+    EXPECT_DOUBLE_EQ(scan.maxRange, 20.0);
+    EXPECT_EQ(scan.mode, sonar::ScanMode::Sector);
+    EXPECT_DOUBLE_EQ(scan.sectorStop, 0.5);
     EXPECT_DOUBLE_EQ(applied.fls.fovHorizontal, deg2rad(2.0));
     EXPECT_DOUBLE_EQ(applied.fls.maxRange, 20.0);
     EXPECT_EQ(applied.fls.beams, 1);
@@ -212,7 +212,7 @@ TEST(NativeHead, AnMsisConfigCarriesItsScanAndKeepsOneBeam) {
 
     update.Clear();
     update.set_motor_step_time(0.01);
-    EXPECT_FALSE(native::setsScan(update));  // the head keeps its place
+    EXPECT_FALSE(native::restartsScan(spec, update));  // the head keeps its place
     update.set_beams(2);
     EXPECT_EQ(invalid([&] { native::applyConfig(spec, update); }, v1::ERROR_CODE_INVALID_CONFIG),
               "beams: an msis has one beam, got 2");
@@ -229,7 +229,7 @@ TEST(NativeHead, AnMsisConfigCarriesItsScanAndKeepsOneBeam) {
     update.Clear();
     update.set_step(0.1);
     EXPECT_EQ(invalid([&] { native::applyConfig(sonar::SonarSpec{}, update); }, v1::ERROR_CODE_INVALID_CONFIG),
-              "step, sector_start, sector_stop, scan_mode, motor_step_time: only an msis sonar has a scan");
+              "step: not a field of an fls sonar");
     EXPECT_FALSE(native::toMessage(sonar::SonarSpec{}).has_step());
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon/run_config.hpp"
+#include "sonar/msis/msis_kind.hpp"
 #include "test_support.hpp"
 
 using namespace sonarsim;
@@ -69,7 +70,8 @@ TEST(RunConfig, BadYamlIsRefusedWithTheKeyAndFile) {
     EXPECT_EQ(yamlError("sonars: [1, 2\n").rfind("FILE: invalid YAML", 0), 0u);
     EXPECT_EQ(yamlError("scene: [a, b]\n").rfind("FILE: scene: expected a string", 0), 0u);
     EXPECT_EQ(yamlError("gl: vulkan\n").rfind("FILE: gl: unknown backend 'vulkan'", 0), 0u);
-    EXPECT_EQ(yamlError("sonars: [{type: sbes}]\n"), "FILE: sonars[0].type: expected fls, msis or sss, got 'sbes'");
+    EXPECT_EQ(yamlError("sonars: [{type: sbes}]\n"),
+              "FILE: sonars[0].type: expected fls, msis, sss or mbes, got 'sbes'");
     EXPECT_EQ(yamlError("sonars: [{mount: {xyz: [1, 2]}}]\n"),
               "FILE: sonars[0].mount.xyz: expected a list of 3 numbers");
     EXPECT_EQ(yamlError("sonars: [{dtype: f64}]\n"),
@@ -147,8 +149,8 @@ sonars:
                            c);
     ASSERT_EQ(c.sonars.size(), 1u);
     const auto& s = c.sonars[0];
-    ASSERT_TRUE(s.msis);
-    const auto& m = *s.msis;
+    ASSERT_EQ(s.kind, &sonar::msisKind());
+    const auto m = sonar::msisConfig(s);
     EXPECT_DOUBLE_EQ(m.beamWidth, deg2rad(2.0));
     EXPECT_DOUBLE_EQ(m.step, deg2rad(0.9));
     EXPECT_EQ(m.mode, sonar::ScanMode::Sector);
@@ -170,10 +172,12 @@ sonars:
 
 TEST(RunConfig, KeysOfTheOtherKindAndBadScansAreNamed) {
     EXPECT_EQ(yamlError("sonars: [{type: msis, fov_deg: 30}]\n"),
-              "FILE: sonars[0].fov_deg: not a key of an msis sonar (its own keys: step_deg, "
-              "sector_start_deg, sector_stop_deg, mode, motor_step_time)");
+              "FILE: sonars[0].fov_deg: not a key of an msis sonar but of an fls one (its own keys: "
+              "beam_width_deg, aperture_deg, beams, step_deg, sector_start_deg, sector_stop_deg, mode, "
+              "motor_step_time)");
     EXPECT_EQ(yamlError("sonars: [{step_deg: 1}]\n"),
-              "FILE: sonars[0].step_deg: not a key of an fls sonar (its own keys: fov_deg, beams, views)");
+              "FILE: sonars[0].step_deg: not a key of an fls sonar but of an msis one (its own keys: fov_deg, "
+              "aperture_deg, beams, beam_width_deg, views)");
     EXPECT_EQ(yamlError("sonars: [{type: msis, mode: spiral}]\n"),
               "FILE: sonars[0].mode: expected continuous or sector, got 'spiral'");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{type: msis, step_deg: 0}]\n"),
@@ -264,18 +268,18 @@ sonars:
     EXPECT_DOUBLE_EQ(paper.acoustics.water.temperature, 20.0);
     EXPECT_DOUBLE_EQ(paper.acoustics.water.salinity, 0.0);  // the preset's, kept
     const auto& head = c.sonars[1];
-    ASSERT_TRUE(head.msis);
-    EXPECT_EQ(head.msis->bins, 1200);
-    EXPECT_DOUBLE_EQ(head.msis->maxRange, 20.0);
+    ASSERT_EQ(head.kind, &sonar::msisKind());
+    EXPECT_EQ(sonar::msisConfig(head).bins, 1200);
+    EXPECT_DOUBLE_EQ(sonar::msisConfig(head).maxRange, 20.0);
     EXPECT_DOUBLE_EQ(head.fls.maxRange, 20.0);
     EXPECT_NO_THROW(daemon::validate(c));
     EXPECT_EQ(yamlError("sonars: [{preset: gemini}]\n"),
-              "FILE: sonars[0].preset: unknown preset 'gemini' (known: cerqueira2016, ping360, oculus_m750d_lf, "
-              "oculus_m750d_hf, oculus_m1200d_lf, oculus_m1200d_hf, gemini_720is)");
+              "FILE: sonars[0].preset: unknown preset 'gemini' (known: cerqueira2016, oculus_m750d_lf, "
+              "oculus_m750d_hf, oculus_m1200d_lf, oculus_m1200d_hf, gemini_720is, ping360, r2sonic_2024)");
     EXPECT_EQ(yamlError("sonars: [{preset: ping360}]\n"),
-              "FILE: sonars[0].preset: ping360 is an msis preset; this sonar is an fls");
+              "FILE: sonars[0].preset: ping360 is a preset of an msis sonar; this sonar is an fls");
     EXPECT_EQ(yamlError("sonars: [{type: msis, preset: gemini_720is}]\n"),
-              "FILE: sonars[0].preset: gemini_720is is an fls preset; this sonar is an msis");
+              "FILE: sonars[0].preset: gemini_720is is a preset of an fls sonar; this sonar is an msis");
     EXPECT_EQ(yamlError("sonars: [{acoustics: {law: seed}}]\n"),
               "FILE: sonars[0].acoustics.law: expected physical or cerqueira2016, got 'seed'");
 }

@@ -3,9 +3,10 @@
 // functions make from a plain FlsPipeline.
 #include <gtest/gtest.h>
 
+#include "sonar/msis/msis_kind.hpp"
 #include "sonar/msis/scan_schedule.hpp"
 #include "sonar/sonar_model.hpp"
-#include "sonar/sss/sss_config.hpp"
+#include "sonar/sss/sss_kind.hpp"
 #include "test_support.hpp"
 
 using namespace sonarsim;
@@ -41,13 +42,11 @@ sonar::SonarFrame finish(const sonar::SonarModel::Finish& f) {
 }
 
 sonar::SonarSpec msisSpec() {
-    sonar::SonarSpec s;
-    s.msis.emplace();
-    s.msis->bins = 200;
-    s.msis->maxRange = 20.0;
-    s.msis->step = deg2rad(30.0);
-    s.fls = sonar::beamConfig(*s.msis);
-    return s;
+    sonar::MsisConfig m;
+    m.bins = 200;
+    m.maxRange = 20.0;
+    m.step = deg2rad(30.0);
+    return sonar::msisSpec(m);
 }
 
 void expectSameFrame(const sonar::SonarFrame& a, const sonar::SonarFrame& b) {
@@ -73,7 +72,7 @@ TEST(SonarModel, AnFlsPingsAsItsPipeline) {
 TEST(SonarModel, AnMsisPingsWhereItsScanPointsAndReportsTheHeadAngle) {
     const sonar::SonarSpec spec = msisSpec();
     const auto model = sonar::makeSonarModel(spec, resources());
-    sonar::ScanSchedule scan(*spec.msis);
+    sonar::ScanSchedule scan(sonar::msisConfig(spec));
     sonar::FlsPipeline plain(context(), demoScene(), daemon::defaultShaderDir(), spec.fls);
     for (int k = 0; k < 3; ++k) {
         const sonar::SonarFrame frame = finish(model->render(kLevel, 0.0));
@@ -100,19 +99,16 @@ TEST(SonarModel, AnMsisKeepsItsHeadWhereItIsUnlessTheScanRestarts) {
 }
 
 TEST(SonarModel, AnSssPutsPortThenStarboardInOneFrame) {
-    sonar::SonarSpec spec;
-    spec.sss.emplace();
-    spec.sss->bins = 300;
-    spec.sss->maxRange = 30.0;
-    spec.fls = sonar::channelConfig(*spec.sss);
+    sonar::SssConfig side;
+    side.bins = 300;
+    side.maxRange = 30.0;
+    const sonar::SonarSpec spec = sonar::sssSpec(side);
     const sonar::SonarFrame frame = finish(sonar::makeSonarModel(spec, resources())->render(kLevel, 0.0));
     ASSERT_EQ(frame.beams(), 2u);
     EXPECT_FLOAT_EQ(frame.beamAzimuths[0], float(-kPi / 2));
     EXPECT_FLOAT_EQ(frame.beamAzimuths[1], float(kPi / 2));
     sonar::FlsPipeline plain(context(), demoScene(), daemon::defaultShaderDir(), spec.fls);
-    const auto channel = [&](sonar::SssChannel c) {
-        return plain.ping(sonar::channelPose(kLevel, *spec.sss, c), 0.0).data;
-    };
+    const auto channel = [&](sonar::SssChannel c) { return plain.ping(sonar::channelPose(kLevel, side, c), 0.0).data; };
     const std::vector<float> port = channel(sonar::SssChannel::Port);
     const std::vector<float> starboard = channel(sonar::SssChannel::Starboard);
     EXPECT_EQ(std::vector<float>(frame.data.begin(), frame.data.begin() + 300), port);

@@ -10,7 +10,7 @@
 
 #include "daemon/run_config.hpp"
 #include "native/native_codec.hpp"
-#include "sonar/sss/sss_config.hpp"
+#include "sonar/sss/sss_kind.hpp"
 #include "test_support.hpp"
 
 using namespace sonarsim;
@@ -20,14 +20,6 @@ using sonar::SssConfig;
 namespace v1 = sonarsim::v1;
 
 namespace {
-
-// The config a YAML file holding `text` gives.
-daemon::RunConfig loadYaml(const std::string& text) {
-    TempDir dir;
-    daemon::RunConfig c;
-    daemon::loadConfigFile(dir.write("c.yaml", text), c);
-    return c;
-}
 
 std::string invalidMessage(const std::function<void()>& f) {
     try {
@@ -39,13 +31,7 @@ std::string invalidMessage(const std::function<void()>& f) {
     return "";
 }
 
-sonar::SonarSpec sssSpec() {
-    sonar::SonarSpec spec;
-    spec.name = "sss";
-    spec.sss = SssConfig{};
-    spec.fls = sonar::channelConfig(*spec.sss);
-    return spec;
-}
+sonar::SonarSpec sssSpec() { return sonar::sssSpec(SssConfig{}); }
 
 // Where a world point lies as a channel sees it: (azimuth, elevation) in
 // the channel's frame, by the definitions of geometry/pose.hpp.
@@ -433,10 +419,9 @@ sonars:
 )");
     ASSERT_EQ(c.sonars.size(), 1u);
     const auto& s = c.sonars[0];
-    ASSERT_TRUE(s.sss);
-    EXPECT_FALSE(s.msis);
+    ASSERT_EQ(s.kind, &sonar::sssKind());
     EXPECT_EQ(s.name, "side");
-    const SssConfig& ss = *s.sss;
+    const SssConfig ss = sonar::sssConfig(s);
     EXPECT_DOUBLE_EQ(ss.horizontalBeamwidth, deg2rad(0.5));
     EXPECT_DOUBLE_EQ(ss.verticalBeamwidth, deg2rad(40));
     EXPECT_DOUBLE_EQ(ss.tilt, deg2rad(15));
@@ -462,40 +447,51 @@ sonars:
     EXPECT_NO_THROW(daemon::validate(c));
 
     const daemon::RunConfig d = loadYaml("sonars: [{type: sss}]\n");
-    ASSERT_TRUE(d.sonars[0].sss);
-    EXPECT_DOUBLE_EQ(d.sonars[0].sss->tilt, deg2rad(20));
+    ASSERT_EQ(d.sonars[0].kind, &sonar::sssKind());
+    EXPECT_DOUBLE_EQ(sonar::sssConfig(d.sonars[0]).tilt, deg2rad(20));
     EXPECT_DOUBLE_EQ(d.sonars[0].fls.apertureVertical, deg2rad(50));
     EXPECT_EQ(d.sonars[0].fls.bins, 1000);
     // Water without a sound speed: Mackenzie's, 1550.744 m/s at 25 °C, 35 ppt, 1000 m (its check value).
     const daemon::RunConfig w =
         loadYaml("sonars: [{type: sss, acoustics: {water: {temperature: 25, salinity: 35, depth: 1000}}}]\n");
-    EXPECT_NEAR(w.sonars[0].sss->soundSpeed, 1550.744, 0.001);
+    EXPECT_NEAR(sonar::sssConfig(w.sonars[0]).soundSpeed, 1550.744, 0.001);
     EXPECT_NEAR(w.sonars[0].fls.soundSpeed, 1550.744, 0.001);
 }
 
 TEST(SssYaml, KeysOfOtherKindsAndBadValuesAreNamed) {
-    const std::string own = " sonar (its own keys: horizontal_beamwidth_deg, vertical_beamwidth_deg, tilt_deg)";
-    for (const char* key : {"fov_deg", "beams", "views", "aperture_deg", "beam_width_deg", "step_deg", "mode"})
-        EXPECT_EQ(yamlError(std::string("sonars: [{type: sss, ") + key + ": 1}]\n"),
-                  std::string("FILE: sonars[0].") + key + ": not a key of an sss" + own)
+    const std::string own = " one (its own keys: horizontal_beamwidth_deg, vertical_beamwidth_deg, tilt_deg, beams)";
+    for (const auto& [key, owners] :
+         std::vector<std::pair<std::string, std::string>>{{"fov_deg", "fls"},
+                                                          {"views", "fls"},
+                                                          {"aperture_deg", "fls or msis"},
+                                                          {"beam_width_deg", "fls or msis or mbes"},
+                                                          {"step_deg", "msis"},
+                                                          {"mode", "msis"}})
+        EXPECT_EQ(yamlError("sonars: [{type: sss, " + key + ": 1}]\n"),
+                  "FILE: sonars[0]." + key + ": not a key of an sss sonar but of an " + owners + own)
             << key;
+    // Its two beams are a fact, not a setting.
+    EXPECT_EQ(yamlError("sonars: [{type: sss, beams: 1}]\n"),
+              "FILE: sonars[0].beams: an sss has two beams (port and starboard), got 1");
     EXPECT_EQ(yamlError("sonars: [{tilt_deg: 10}]\n"),
-              "FILE: sonars[0].tilt_deg: not a key of an fls sonar (its own keys: fov_deg, beams, views)");
+              "FILE: sonars[0].tilt_deg: not a key of an fls sonar but of an sss one (its own keys: fov_deg, "
+              "aperture_deg, beams, beam_width_deg, views)");
     EXPECT_EQ(yamlError("sonars: [{type: msis, vertical_beamwidth_deg: 10}]\n"),
-              "FILE: sonars[0].vertical_beamwidth_deg: not a key of an msis sonar (its own keys: step_deg, "
-              "sector_start_deg, sector_stop_deg, mode, motor_step_time)");
+              "FILE: sonars[0].vertical_beamwidth_deg: not a key of an msis sonar but of an sss one (its own keys: "
+              "beam_width_deg, aperture_deg, beams, step_deg, sector_start_deg, sector_stop_deg, mode, "
+              "motor_step_time)");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{type: sss, tilt_deg: 95}]\n"),
-              "sonars[0].tilt_deg: must be within [0, 90] degrees below the horizontal, got 95");
+              "sonars[0].tilt_deg: must be within [0, 90] degrees, got 95");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{type: sss, horizontal_beamwidth_deg: 0}]\n"),
               "sonars[0].horizontal_beamwidth_deg: must be within [0.1, 90] degrees, got 0");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{type: sss, vertical_beamwidth_deg: 130}]\n"),
               "sonars[0].vertical_beamwidth_deg: must be within (0, 120] degrees, got 130");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{type: sss, max_range: 2000}]\n"),
-              "sonars[0].max_range: must be greater than min_range and at most 1000 m, got 2000");
+              "sonars[0].max_range: must be within (0, 1000] m, got 2000");
     EXPECT_EQ(yamlError("sonars: [{type: sss, tilt_deg: steep}]\n"),
               "FILE: sonars[0].tilt_deg: expected a number, got 'steep'");
     EXPECT_EQ(yamlError("sonars: [{type: sss, preset: gemini_720is}]\n"),
-              "FILE: sonars[0].preset: gemini_720is is not a preset of an sss sonar (none is yet)");
+              "FILE: sonars[0].preset: gemini_720is is a preset of an fls sonar; this sonar is an sss");
 }
 
 // ---- the native protocol ------------------------------------------------------
@@ -521,12 +517,12 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
     update.set_max_range(30);
     update.set_gain_db(-3);
     const sonar::SonarSpec applied = native::applyConfig(spec, update);
-    ASSERT_TRUE(applied.sss);
-    EXPECT_DOUBLE_EQ(applied.sss->tilt, deg2rad(10));
-    EXPECT_DOUBLE_EQ(applied.sss->horizontalBeamwidth, deg2rad(0.5));
-    EXPECT_DOUBLE_EQ(applied.sss->verticalBeamwidth, deg2rad(60));
-    EXPECT_EQ(applied.sss->bins, 300);
-    EXPECT_DOUBLE_EQ(applied.sss->maxRange, 30);
+    const SssConfig side = sonar::sssConfig(applied);
+    EXPECT_DOUBLE_EQ(side.tilt, deg2rad(10));
+    EXPECT_DOUBLE_EQ(side.horizontalBeamwidth, deg2rad(0.5));
+    EXPECT_DOUBLE_EQ(side.verticalBeamwidth, deg2rad(60));
+    EXPECT_EQ(side.bins, 300);
+    EXPECT_DOUBLE_EQ(side.maxRange, 30);
     EXPECT_EQ(applied.fls.beams, 1);
     EXPECT_DOUBLE_EQ(applied.fls.fovHorizontal, deg2rad(0.5));
     EXPECT_DOUBLE_EQ(applied.fls.apertureVertical, deg2rad(60));
@@ -547,9 +543,8 @@ TEST(SssNative, TheConfigHasTwoBeamsAndATiltAndSetConfigChangesThem) {
               "horizontal_beamwidth_deg: must be within [0.1, 90] degrees, got 0");
     EXPECT_EQ(refused(spec, [](auto& u) { u.set_aperture(3.0); }).rfind("vertical_beamwidth_deg:", 0), 0u);
     EXPECT_EQ(refused(spec, [](auto& u) { u.set_type(v1::SONAR_TYPE_FLS); }), "type: a sonar's type cannot be changed");
-    EXPECT_EQ(refused(spec, [](auto& u) { u.set_step(0.1); }),
-              "step, sector_start, sector_stop, scan_mode, motor_step_time: only an msis sonar has a scan");
-    EXPECT_EQ(refused(sonar::SonarSpec{}, [](auto& u) { u.set_tilt(0.2); }), "tilt: only an sss sonar has a tilt");
+    EXPECT_EQ(refused(spec, [](auto& u) { u.set_step(0.1); }), "step: not a field of an sss sonar");
+    EXPECT_EQ(refused(sonar::SonarSpec{}, [](auto& u) { u.set_tilt(0.2); }), "tilt: not a field of an fls sonar");
     EXPECT_EQ(refused(sonar::SonarSpec{}, [](auto& u) { u.set_type(v1::SONAR_TYPE_SSS); }),
               "type: a sonar's type cannot be changed");
 }
@@ -558,15 +553,15 @@ TEST(SssNative, AFrameGivesEachBeamItsSideAndTheTiltAsItsElevation) {
     const sonar::SonarSpec spec = sssSpec();
     const auto channel = [&](const Pose&) {
         sonar::SonarFrame f;
-        f.beamWidth = spec.sss->horizontalBeamwidth;
-        f.aperture = spec.sss->verticalBeamwidth;
+        f.beamWidth = sonar::sssConfig(spec).horizontalBeamwidth;
+        f.aperture = sonar::sssConfig(spec).verticalBeamwidth;
         f.binLength = 0.05;
         f.beamAzimuths = {0.0f};
         f.binRanges = {0.025f, 0.075f};
         f.data = {1.0f, 2.0f};
         return f;
     };
-    const sonar::SonarFrame frame = sonar::sideScanPing(*spec.sss, Pose(), channel);
+    const sonar::SonarFrame frame = sonar::sideScanPing(sonar::sssConfig(spec), Pose(), channel);
     const v1::SonarFrame m = native::toMessage(frame, spec);
     EXPECT_EQ(m.beams(), 2u);
     EXPECT_EQ(m.bins(), 2u);

@@ -68,6 +68,14 @@ std::string errorWith(Change change) {
     return validationError(c);
 }
 
+// The config a YAML file holding `text` gives (not validated).
+inline daemon::RunConfig loadYaml(const std::string& text) {
+    TempDir dir;
+    daemon::RunConfig c;
+    daemon::loadConfigFile(dir.write("c.yaml", text), c);
+    return c;
+}
+
 // The error for a config file holding `text`, with the file's path replaced by FILE.
 inline std::string yamlError(const std::string& text) {
     TempDir dir;

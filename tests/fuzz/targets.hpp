@@ -28,9 +28,8 @@
 #include "native/native_codec.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
-#include "sonar/msis/msis_config.hpp"
 #include "sonar/presets.hpp"
-#include "sonar/sss/sss_config.hpp"
+#include "sonar/sonar_kind.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 namespace sonarsim::fuzz {
@@ -97,17 +96,12 @@ Outcome decodeStream(std::string_view bytes, std::uint32_t maxPayload, std::size
     return out;
 }
 
-// The sonars a SetConfig may meet: one of each kind, as a config file makes them.
+// The sonars a SetConfig may meet: one of each kind, as a config file's `type:` alone makes them.
 inline const std::vector<sonar::SonarSpec>& baseSpecs() {
     static const std::vector<sonar::SonarSpec> specs = [] {
-        sonar::SonarSpec fls, msis, sss;
-        msis.name = "msis";
-        msis.msis = sonar::ping360Config();
-        msis.fls = sonar::beamConfig(*msis.msis, msis.fls);
-        sss.name = "sss";
-        sss.sss = sonar::SssConfig{};
-        sss.fls = sonar::channelConfig(*sss.sss, sss.fls);
-        return std::vector<sonar::SonarSpec>{fls, msis, sss};
+        std::vector<sonar::SonarSpec> all;
+        for (const sonar::SonarKind* kind : sonar::sonarKinds()) all.push_back(kind->defaults());
+        return all;
     }();
     return specs;
 }

@@ -198,7 +198,7 @@ def test_configure_changes_the_frame_and_invalid_values_are_named(daemon):
         assert np.all((db >= -90 - 1e-3) & (db <= -30 + 1e-3))
         for fields, text in [
             ({"bins": 0}, "bins: must be within [1, 16384], got 0"),
-            ({"min_range": -1.0}, "min_range: must be a finite range >= 0 m"),
+            ({"min_range": -1.0}, "min_range: must be within [0, 1000] m, got -1"),
             ({"fov": 0.0}, "fov_deg: must be within [0.1, 360] degrees, got 0"),
             ({"max_range": 0.2}, "max_range: must be greater than min_range"),
             ({"db_max": -95.0}, "db_max: must be finite and above db_min"),

@@ -194,8 +194,12 @@ def test_a_scan_keeps_the_latest_line_of_each_head_angle():
     assert scan.add(one_beam_frame(-math.pi, 1.0)).data[:, 0].tolist() == [1, 0, 0, 0]
     scan.add(one_beam_frame(-math.pi / 2 + 0.01, 2.0))  # within half a step of port
     scan.add(one_beam_frame(math.pi / 2, 4.0))
+    assert not scan.complete  # ahead was never pinged (a dropped frame)
     whole = scan.add(one_beam_frame(math.pi, 3.0))  # astern again, from the other side of ±π
     assert whole.data[:, 0].tolist() == [3, 2, 0, 4]
+    assert not scan.complete  # five pings, still a slot short
+    scan.add(one_beam_frame(0.0, 5.0))
+    assert scan.complete
     assert whole.azimuths == pytest.approx([-math.pi, -math.pi / 2, 0, math.pi / 2])
     assert whole.beam_width == pytest.approx(math.pi / 2)  # the fan covers the circle
     # A sector of 45° in 10° steps: positions −20°, −10°, …, 20°; pings beyond it go to the ends.

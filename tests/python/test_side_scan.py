@@ -90,7 +90,7 @@ def test_the_config_is_a_side_scan_of_two_beams_with_its_tilt(daemon, world, tmp
             c.configure("sss", beams=1)
         with pytest.raises(sonarsim.ServerError, match=r"tilt_deg: must be within \[0, 90\] degrees"):
             c.configure("sss", tilt=-0.1)
-        with pytest.raises(sonarsim.ServerError, match="only an msis sonar has a scan"):
+        with pytest.raises(sonarsim.ServerError, match="step: not a field of an sss sonar"):
             c.configure("sss", step=0.1)
         assert math.degrees(c.config("sss").tilt) == pytest.approx(10.0)  # refused updates change nothing
 

@@ -8,7 +8,10 @@ import subprocess
 
 import numpy as np
 import pytest
+from conftest import ROOT
 from sonarsim import read_frame
+
+SCENES = ROOT / "scenes"
 
 WALL = (
     '<model name="wall"><static>true</static><pose>20.15 0 0 0 0 0</pose><link name="l">'
@@ -170,8 +173,19 @@ def test_each_executable_refuses_the_other_family(sonarsimd, sonarsimd_osmesa, r
     "args, message",
     [
         (["--bins", "0"], "invalid configuration: --bins: must be within [1, 16384], got 0"),
-        (["--min-range", "-1"], "--min-range: must be a finite range >= 0 m, got -1"),
-        (["--max-range", "-5"], "--max-range: must be greater than min_range"),
+        (["--min-range", "-1"], "--min-range: must be within [0, 1000] m, got -1"),
+        (["--max-range", "-5"], "--max-range: must be within (0, 1000] m, got -5"),
+        (["--min-range", "10", "--max-range", "5"], "--max-range: must be greater than min_range"),
+        (["--seed", "-3"], "--seed: expected a whole number in [0, 2^64), got '-3'"),
+        (["--bins", "2.5"], "--bins: expected a whole number, got 2.5"),
+        (["--dtype", "u32"], "--dtype: expected f32, u16, u8 or f32_db, got 'u32'"),
+        # Each kind takes its own keys' flags, and names what it is for the others.
+        (["--config", SCENES / "demo_msis" / "sonar.yaml", "--fov-deg", "30"], "--fov-deg: sonars[0] is an msis"),
+        (
+            ["--config", SCENES / "demo_mbes" / "sonar.yaml", "--swath-deg", "200"],
+            "--swath-deg: must be within [0.1, 180]",
+        ),
+        (["--step-deg", "1"], "--step-deg: sonars[0] is an fls, which has no step_deg"),
         (["--beams", "5000"], "--beams: must be within [1, 2048], got 5000"),
         (["--fov-deg", "nan"], "--fov-deg: must be within [0.1, 360] degrees"),
         (["--pose", "0,0,nan,0,0,0"], "--pose: must be finite"),
@@ -186,6 +200,18 @@ def test_invalid_settings_are_refused_with_the_field_named(sonarsimd, run, tmp_p
     p = run(sonarsimd, "--once", *args)
     assert p.returncode == 2, p.stderr
     assert message in p.stderr
+
+
+def test_help_has_a_flag_for_every_key_of_every_sonar_kind_and_config_keys_prints_their_table(sonarsimd, run):
+    help_text = run(sonarsimd, "--help").stdout
+    for flag in ("--fov-deg", "--bins", "--step-deg", "--tilt-deg", "--swath-deg", "--along-track-deg", "--dtype"):
+        assert flag in help_text, flag
+    assert "(sonars[0], fls, msis, sss, mbes)" in help_text  # --bins: every kind has it
+    keys = run(sonarsimd, "--config-keys")
+    assert keys.returncode == 0
+    rows = [line for line in keys.stdout.splitlines() if line.startswith("| `")]
+    assert "| `swath_deg` | mbes | deg | [0.1, 180] | `fov` |" in keys.stdout
+    assert len(rows) == len({line.split("|")[1] + line.split("|")[2] for line in rows})
 
 
 def test_a_missing_scene_file_is_named(sonarsimd, run, tmp_path):

@@ -193,10 +193,13 @@ def _view(args) -> int:
             frames = (decode_frame(m) for m in client.frame_messages())
         source = args.url
     fps = args.fps or (ping_rate(config) if config is not None else 15.0)
-    # An MSIS is drawn as its scan: each ping adds its line, and a still image waits for a whole turn.
+    # An MSIS is drawn as its scan: each ping adds its line, and a still image waits until every head
+    # angle has one. A fast stream may drop frames, so that takes more pings than a turn has; at most
+    # four turns' worth are read.
     scan = Scan(config) if config is not None and config.type == pb.SONAR_TYPE_MSIS else None
-    if scan is not None and args.frames is None and out and not video:
-        frames_wanted = scan.slots
+    whole_scan = scan is not None and args.frames is None and out and not video
+    if whole_scan:
+        frames_wanted = 4 * scan.slots
     # An SSS is drawn as its waterfall; a still image of a driven vehicle waits until it is as long as it is wide.
     sss = config is not None and config.type == pb.SONAR_TYPE_SSS
     # Twice what the image shows (as long as it is wide) is kept, so a long run stays bounded.
@@ -236,7 +239,7 @@ def _view(args) -> int:
                 writer.write(image)
             else:
                 last = shown  # a still image is drawn once, from the last frame
-            if frames_wanted is not None and count >= frames_wanted:
+            if (frames_wanted is not None and count >= frames_wanted) or (whole_scan and scan.complete):
                 break
     except KeyboardInterrupt:
         pass
@@ -256,7 +259,9 @@ def _view(args) -> int:
         if not cv2.imwrite(out, image):
             raise CliError(f"cannot write {out}")
         print(f"wrote {out}: ping {frame.ping_number}, " f"{image.shape[1]}x{image.shape[0]}", flush=True)
-    if frames_wanted is not None and count < frames_wanted:
+    if whole_scan and not scan.complete:
+        print(f"{PROG} view: {source}: {int(scan.filled.sum())} of {scan.slots} head angles seen", file=sys.stderr)
+    elif frames_wanted is not None and count < frames_wanted and not whole_scan:
         print(f"{PROG} view: {source} ended after {count} of {frames_wanted} frames", file=sys.stderr)
     return 0
 

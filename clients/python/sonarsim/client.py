@@ -129,7 +129,12 @@ def decode_frame(m: pb.SonarFrame) -> Frame:
                 f"frame first returns: {[len(r) for r in returns]} ranges, intensities and confidences "
                 f"for {m.beams} beams",
             )
-        first_returns = FirstReturns(*(np.asarray(r, dtype=np.float32) for r in returns))
+        if m.bottom_depths and len(m.bottom_depths) != m.beams:
+            raise wire.ProtocolError(
+                pb.ERROR_CODE_MALFORMED_MESSAGE, f"frame bottom depths: {len(m.bottom_depths)} for {m.beams} beams"
+            )
+        depths = np.asarray(m.bottom_depths, dtype=np.float32) if m.bottom_depths else None
+        first_returns = FirstReturns(*(np.asarray(r, dtype=np.float32) for r in returns), depths=depths)
     p, q = m.sonar_pose.position, m.sonar_pose.orientation
     return Frame(
         data=data,

@@ -9,12 +9,13 @@ import numpy as np
 
 @dataclass(frozen=True)
 class FirstReturns:
-    """Per beam, its first echo (protocol 1.4; an FLS's and an MSIS's frames): range 0 and
-    confidence 0 where a beam has none."""
+    """Per beam, its first echo (protocol 1.4; an FLS's and an MSIS's frames; an MBES's sounding,
+    with its depth): range 0 and confidence 0 where a beam has none."""
 
     ranges: np.ndarray  # m, along each beam
     intensities: np.ndarray  # echo energy of the return's first bin, linear (as an f32 frame's data)
     confidences: np.ndarray  # 0..1
+    depths: np.ndarray | None = None  # m below the sonar (1.5; an MBES's frames), else None
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,13 @@ class Scan:
             self.slots = int(math.floor((config.sector_stop - self.start) / self.step + _EPS)) + 1
         self.azimuths = self.start + self.step * np.arange(self.slots, dtype=np.float64)
         self.lines: np.ndarray | None = None
+        self.filled = np.zeros(self.slots, dtype=bool)
         self.last: Frame | None = None
+
+    @property
+    def complete(self) -> bool:
+        """Whether every slot holds a ping: a whole turn (or sweep) seen, even where frames were dropped."""
+        return bool(self.filled.all())
 
     def slot(self, azimuth: float) -> int:
         """The slot of a ping at `azimuth` (rad, + starboard)."""
@@ -52,7 +58,10 @@ class Scan:
             raise ValueError(f"an MSIS ping has one beam, this one has {frame.beams}")
         if self.lines is None or self.lines.shape[1] != frame.bins:
             self.lines = np.zeros((self.slots, frame.bins), dtype=np.float32)  # new ranges: a new scan
-        self.lines[self.slot(float(frame.azimuths[0]))] = frame.data[0]
+            self.filled[:] = False
+        slot = self.slot(float(frame.azimuths[0]))
+        self.lines[slot] = frame.data[0]
+        self.filled[slot] = True
         self.last = frame
         return dataclasses.replace(
             frame, data=self.lines.copy(), azimuths=self.azimuths.copy(), beam_width=self.step, codes=None

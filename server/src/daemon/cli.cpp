@@ -1,13 +1,15 @@
 #include "daemon/cli.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <optional>
 
 #include <CLI/CLI.hpp>
 
+#include "daemon/config_fields.hpp"
 #include "daemon/install_paths.hpp"
-#include "sonar/sss/sss_config.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::daemon {
 
@@ -21,6 +23,25 @@ sonar::RenderSize parseRenderSize(const std::string& text) {
     return {w, h};
 }
 
+// Each key of any kind, with its help: the first kind's row, its unit and
+// limits, and which kinds have it.
+std::map<std::string, std::string> fieldFlagHelp() {
+    std::map<std::string, std::string> help;
+    std::map<std::string, std::string> kinds;
+    for (const sonar::SonarKind* kind : sonar::sonarKinds()) {
+        for (const auto& f : kind->fields()) {
+            kinds[f.key] += (kinds[f.key].empty() ? "" : ", ") + kind->type();
+            if (help.count(f.key)) continue;
+            std::string h = f.description;
+            if (!f.unit.empty()) h += "; " + f.unit;
+            if (f.limits) h += ", " + f.limits->text();
+            help[f.key] = h;
+        }
+    }
+    for (auto& [key, h] : help) h += " (sonars[0], " + kinds[key] + ")";
+    return help;
+}
+
 }  // namespace
 
 RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
@@ -32,8 +53,6 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     app.set_version_flag("--version", std::string(SONARSIM_VERSION));
 
     std::optional<std::string> config, scene, gl, pose, mount, renderSize, shaderDir, exportScene, tokenFile;
-    std::optional<double> fov, aperture, minRange, maxRange, soundSpeed;
-    std::optional<int> beams, bins, views;
     std::vector<std::string> outputs, resourcePaths, listen;
     bool once = false, allowRemote = false;
 
@@ -65,16 +84,12 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     app.add_option("--mount", mount,
                    "first sonar's mount in the vehicle (FLU): X,Y,Z,ROLL,PITCH,YAW in m and deg; "
                    "positive pitch tilts it down");
-    app.add_option("--fov-deg", fov, "horizontal field of view, deg, 0.1..360");
-    app.add_option("--aperture-deg", aperture, "vertical (true-elevation) aperture, deg, up to 120");
-    app.add_option("--beams", beams, "number of beams, 1..2048");
-    app.add_option("--views", views,
-                   "number of views the field is rendered in (at most 120 degrees each); "
-                   "default: at most 90 degrees each");
-    app.add_option("--bins", bins, "number of range bins, 1..16384");
-    app.add_option("--min-range", minRange, "start of the first bin, m");
-    app.add_option("--max-range", maxRange, "end of the last bin, m");
-    app.add_option("--sound-speed", soundSpeed, "sound speed, m/s, 1300..1800");
+    // A flag for every key of every sonar kind's field table, for the first sonar.
+    std::map<std::string, std::optional<std::string>> fieldFlags;
+    for (const auto& [key, help] : fieldFlagHelp()) app.add_option(sonar::flagOf(key), fieldFlags[key], help);
+    bool configKeys = false;
+    app.add_flag("--config-keys", configKeys,
+                 "print every sonar kind's config keys as a Markdown table (the README's) and exit");
     app.add_option("--render-size", renderSize,
                    "render each view at WIDTHxHEIGHT pixels instead of the "
                    "automatic size");
@@ -85,6 +100,11 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         exitCode = app.exit(e);
+        return {};
+    }
+    if (configKeys) {
+        std::cout << sonar::fieldTableMarkdown();
+        exitCode = 0;
         return {};
     }
 
@@ -106,40 +126,14 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
     // The sonar flags set the first sonar of the config.
     auto& first = c.sonars.front();
     if (mount) first.mount = parsePose(*mount, "--mount");
-    if (first.msis) {
-        // An MSIS has one beam; its width and scan are the config's.
-        if (fov) throw sonar::ConfigError("--fov-deg: sonars[0] is an msis; set its beam_width_deg in the config");
-        if (beams) throw sonar::ConfigError("--beams: sonars[0] is an msis, which has one beam");
-        if (views) throw sonar::ConfigError("--views: sonars[0] is an msis, which renders one view");
-        auto& m = *first.msis;
-        if (aperture) m.apertureVertical = deg2rad(*aperture);
-        if (bins) m.bins = *bins;
-        if (minRange) m.minRange = *minRange;
-        if (maxRange) m.maxRange = *maxRange;
-        if (soundSpeed) m.soundSpeed = *soundSpeed;
-        first.fls = sonar::beamConfig(m, first.fls);
-    } else if (first.sss) {
-        // Two channels of one beam each; their widths and tilt are the config's.
-        if (fov)
-            throw sonar::ConfigError("--fov-deg: sonars[0] is an sss; set its horizontal_beamwidth_deg in the config");
-        if (beams) throw sonar::ConfigError("--beams: sonars[0] is an sss, which has two beams, port and starboard");
-        if (views) throw sonar::ConfigError("--views: sonars[0] is an sss, which renders one view a channel");
-        auto& m = *first.sss;
-        if (aperture) m.verticalBeamwidth = deg2rad(*aperture);
-        if (bins) m.bins = *bins;
-        if (minRange) m.minRange = *minRange;
-        if (maxRange) m.maxRange = *maxRange;
-        if (soundSpeed) m.soundSpeed = *soundSpeed;
-        first.fls = sonar::channelConfig(m, first.fls);
-    } else {
-        if (fov) first.fls.fovHorizontal = deg2rad(*fov);
-        if (aperture) first.fls.apertureVertical = deg2rad(*aperture);
-        if (beams) first.fls.beams = *beams;
-        if (views) first.fls.views = *views;
-        if (bins) first.fls.bins = *bins;
-        if (minRange) first.fls.minRange = *minRange;
-        if (maxRange) first.fls.maxRange = *maxRange;
-        if (soundSpeed) first.fls.soundSpeed = *soundSpeed;
+    for (const auto& [key, value] : fieldFlags) {
+        if (!value) continue;
+        const sonar::Field* f = sonar::findField(first.kind->fields(), key);
+        const std::string flag = sonar::flagOf(key);
+        if (!f)
+            throw sonar::ConfigError(flag + ": sonars[0] is an " + first.kind->type() + ", which has no " + key +
+                                     " (see --help for the keys of each kind)");
+        setField(*f, first, sonar::parseFieldText(*f, *value, flag), flag);
     }
     if (renderSize) first.fls.renderSize = parseRenderSize(*renderSize);
     for (const auto& p : resourcePaths) c.resourcePaths.emplace_back(p);
@@ -155,19 +149,12 @@ RunConfig parseCommandLine(int argc, char** argv, int& exitCode) {
         // Name the flag that set a bad value, or else the file it came from.
         const std::string what = e.what();
         const std::string field = what.substr(0, what.find(':'));
-        const std::map<std::string, std::pair<bool, const char*>> flags{
-            {"sonars[0].fov_deg", {bool(fov), "--fov-deg"}},
-            {"sonars[0].aperture_deg", {bool(aperture), "--aperture-deg"}},
-            {"sonars[0].beams", {bool(beams), "--beams"}},
-            {"sonars[0].views", {bool(views), "--views"}},
-            {"sonars[0].bins", {bool(bins), "--bins"}},
-            {"sonars[0].min_range", {bool(minRange), "--min-range"}},
-            {"sonars[0].max_range", {bool(maxRange), "--max-range"}},
-            {"sonars[0].sound_speed", {bool(soundSpeed), "--sound-speed"}},
+        std::map<std::string, std::pair<bool, std::string>> flags{
             {"sonars[0].render_size", {bool(renderSize), "--render-size"}},
             {"sonars[0].mount", {bool(mount), "--mount"}},
             {"vehicle_pose", {bool(pose), "--pose"}},
             {"listen", {!listen.empty(), "--listen"}}};
+        for (const auto& [key, value] : fieldFlags) flags["sonars[0]." + key] = {bool(value), sonar::flagOf(key)};
         const auto it = flags.find(field);
         if (it != flags.end() && it->second.first)
             throw sonar::ConfigError(it->second.second + what.substr(field.size()));

@@ -32,4 +32,15 @@ void checkUdpAddress(const std::string& url, bool needsPort, bool allowRemote, c
     checkReach(endpoint, url, allowRemote, field);
 }
 
+void setField(const sonar::Field& field, sonar::SonarSpec& spec, const sonar::FieldValue& value,
+              const std::string& at) {
+    try {
+        field.set(spec, value);
+    } catch (const sonar::ConfigError& e) {
+        const std::string what = e.what();
+        const std::string own = field.key + ":";
+        throw sonar::ConfigError(what.rfind(own, 0) == 0 ? at + what.substr(field.key.size()) : at + ": " + what);
+    }
+}
+
 }  // namespace sonarsim::daemon

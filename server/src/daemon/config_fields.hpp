@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "io/endpoint.hpp"
+#include "sonar/field_table.hpp"
 #include "sonar/fls_config.hpp"
 
 namespace sonarsim::daemon {
@@ -32,5 +33,9 @@ void checkReach(const io::Endpoint& endpoint, const std::string& url, bool allow
 
 // A UDP address the daemon sends to (`needsPort`) or answers on.
 void checkUdpAddress(const std::string& url, bool needsPort, bool allowRemote, const std::string& field);
+
+// `value` into `spec` by the row `field`; a refusal names `at` (the key's
+// path, or the flag) in place of the bare key.
+void setField(const sonar::Field& field, sonar::SonarSpec& spec, const sonar::FieldValue& value, const std::string& at);
 
 }  // namespace sonarsim::daemon

@@ -20,7 +20,8 @@
 #include "output/scene_export.hpp"
 #include "render/shader_program.hpp"
 #include "scene/scene_error.hpp"
-#include "sonar/fls_pipeline.hpp"
+#include "sonar/sonar_kind.hpp"
+#include "sonar/sonar_model.hpp"
 #include "sonar/view_plan.hpp"
 
 namespace fs = std::filesystem;
@@ -70,17 +71,14 @@ int renderOnce(const daemon::RunConfig& config, const scene::Scene& world, char*
         throw;
     }
     printContext(context->info());
-    sonar::FlsPipeline pipeline(*context, world, config.shaderDir, config.sonars.front().fls);
+    // The first sonar's model, as the daemon pings it: an MSIS at its first head angle, an SSS's two channels.
+    const sonar::SonarSpec& spec = config.sonars.front();
     std::cout << "views:";
-    for (const auto& v : pipeline.sonar().views()) std::cout << " " << v.width << "x" << v.height;
+    for (const auto& v : sonar::planViews(spec.fls)) std::cout << " " << v.width << "x" << v.height;
     std::cout << "\n";
-
+    const auto model = sonar::makeSonarModel(spec, {*context, world, config.shaderDir});
     sonar::StageTimings t;
-    sonar::BinningStats stats;
-    const sonar::SonarFrame frame = pipeline.ping(config.sonarPose(), 0.0, &t, &stats);
-    if (stats.rejected > 0)
-        std::cerr << "sonarsimd: warning: " << stats.rejected
-                  << " pixel parts had non-finite G-buffer values and were left out\n";
+    const sonar::SonarFrame frame = model->render(config.sonarPose(), 0.0)(t);
     std::printf(
         "frame: %zu beams x %zu bins; render %.2f ms, readback %.2f ms, binning %.2f ms, "
         "total %.2f ms (first frame, includes shader compilation)\n",
@@ -132,13 +130,7 @@ int serve(const daemon::RunConfig& config, const scene::Scene& world, char** arg
         head.kind->serve(head, serving);
     }
     for (const auto& s : config.sonars) {
-        std::cout << "sonar '" << s.name << "': ";
-        if (s.msis)
-            std::cout << "MSIS, " << rad2deg(s.msis->step) << " deg steps, " << s.fls.bins << " bins, ";
-        else if (s.sss)
-            std::cout << "SSS, port and starboard, " << s.fls.bins << " bins, ";
-        else
-            std::cout << s.fls.beams << " beams x " << s.fls.bins << " bins, ";
+        std::cout << "sonar '" << s.name << "': " << s.kind->describe(s) << ", ";
         const auto views = sonar::planViews(s.fls);
         std::cout << s.fls.minRange << "-" << s.fls.maxRange << " m, up to " << s.pingRate() << " pings/s; rendered in "
                   << views.size() << (views.size() == 1 ? " view" : " views") << " of " << views[0].width << "x"

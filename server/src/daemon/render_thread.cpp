@@ -73,7 +73,7 @@ void RenderThread::requestHeadPing(std::uint64_t session, std::uint64_t order, s
     {
         std::lock_guard<std::mutex> lock(mutex_);
         jobs_.push_back(Job{Job::Kind::HeadPing, session, order, head, vehicle_, stamp_,
-                            SonarSpec{heads_.at(head).name, {}, beam, std::nullopt, std::nullopt}, azimuth});
+                            SonarSpec{heads_.at(head).name, {}, beam}, azimuth});
     }
     wake_.notify_all();
 }

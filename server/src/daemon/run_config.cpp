@@ -13,6 +13,7 @@
 #include "daemon/config_fields.hpp"
 #include "io/endpoint.hpp"
 #include "sonar/presets.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::daemon {
 
@@ -141,128 +142,76 @@ void readMaterials(const YAML::Node& node, std::vector<acoustics::Material>& mat
     }
 }
 
-// Keys of an FLS, an MSIS and an SSS, besides those all have (name, type,
-// mount, bins, ranges, sound speed, frequency, gain, seed, ping rate, dtype,
-// dB window, render size, acoustics) and those an FLS and an MSIS share
-// (aperture, beam width), which an SSS names by its own keys.
-constexpr const char* kFlsKeys = "fov_deg, beams, views";
-constexpr const char* kMsisKeys = "step_deg, sector_start_deg, sector_stop_deg, mode, motor_step_time";
-constexpr const char* kSssKeys = "horizontal_beamwidth_deg, vertical_beamwidth_deg, tilt_deg";
+// The keys every sonar kind reads alike, besides its field table's.
+constexpr const char* kSonarKeys[] = {"name", "type", "preset", "mount", "acoustics", "render_size"};
+
+[[noreturn]] void refuseSonarKey(const sonar::SonarKind& kind, const std::string& key, const std::string& field) {
+    std::string owners;
+    for (const sonar::SonarKind* k : sonar::sonarKinds())
+        if (sonar::findField(k->fields(), key)) owners += std::string(owners.empty() ? "" : " or ") + k->type();
+    if (owners.empty()) throw ConfigError(field + ": unknown key");
+    // Its own keys: those that not every kind has.
+    const sonar::FieldTable common = sonar::commonFields();
+    std::string own;
+    for (const auto& f : kind.fields())
+        if (!sonar::findField(common, f.key)) own += (own.empty() ? "" : ", ") + f.key;
+    throw ConfigError(field + ": not a key of an " + kind.type() + " sonar but of an " + owners +
+                      " one (its own keys: " + own + ")");
+}
+
+// `v` as a value of the field `f`, into `spec`; errors name `at`, the key's path.
+void readField(const sonar::Field& f, const YAML::Node& v, const std::string& at, SonarSpec& spec) {
+    sonar::FieldValue value;
+    switch (f.type) {
+        case sonar::Field::Type::Choice:
+            value = text(v, at);
+            break;
+        case sonar::Field::Type::Seed:
+            value = scalar<std::uint64_t>(v, at);
+            break;
+        case sonar::Field::Type::Count:
+            value = double(scalar<int>(v, at));
+            break;
+        case sonar::Field::Type::Real:
+            value = scalar<double>(v, at);
+            break;
+    }
+    setField(f, spec, value, at);
+}
 
 SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
     if (!node.IsMap()) throw ConfigError(at + ": expected a map");
-    SonarSpec spec;
-    if (const YAML::Node type = node["type"]) {
-        const std::string t = text(type, at + ".type");
-        if (t == "msis")
-            spec.msis = sonar::MsisConfig{};
-        else if (t == "sss")
-            spec.sss = sonar::SssConfig{};
-        else if (t != "fls")
-            throw ConfigError(at + ".type: expected fls, msis or sss, got '" + t + "'");
-    }
+    // The type first: what the other keys mean depends on it.
+    const sonar::SonarKind& kind =
+        node["type"] ? sonar::sonarKind(text(node["type"], at + ".type"), at + ".type") : sonar::defaultSonarKind();
+    SonarSpec spec = kind.defaults();
     if (const YAML::Node preset = node["preset"])
         sonar::applyPreset(text(preset, at + ".preset"), spec, at + ".preset");
-    auto& s = spec.fls;
-    sonar::MsisConfig* m = spec.msis ? &*spec.msis : nullptr;
-    if (m) s = sonar::beamConfig(*m, s);
-    sonar::SssConfig* ss = spec.sss ? &*spec.sss : nullptr;
-    if (ss) s = sonar::channelConfig(*ss, s);
-    const std::string kind = m ? "msis" : ss ? "sss" : "fls";
     // Without a sound_speed of its own (or its preset's), a sonar whose water is described takes Mackenzie's.
     bool soundSpeedGiven = bool(node["preset"]), soundSpeedFromWater = false;
     for (const auto& kv : node) {
         const auto key = kv.first.as<std::string>();
         const YAML::Node& v = kv.second;
         const std::string field = at + "." + key;
-        const bool flsOnly = key == "fov_deg" || key == "beams" || key == "views";
-        const bool msisOnly = key == "step_deg" || key == "sector_start_deg" || key == "sector_stop_deg" ||
-                              key == "mode" || key == "motor_step_time";
-        const bool sssOnly = key == "horizontal_beamwidth_deg" || key == "vertical_beamwidth_deg" || key == "tilt_deg";
-        const bool notSss = key == "aperture_deg" || key == "beam_width_deg";
-        if ((flsOnly && (m || ss)) || (msisOnly && !m) || (sssOnly && !ss) || (notSss && ss))
-            throw ConfigError(field + ": not a key of an " + kind + " sonar (its own keys: " +
-                              (m    ? kMsisKeys
-                               : ss ? kSssKeys
-                                    : kFlsKeys) +
-                              ")");
-        // Keys every kind has; an MSIS keeps its geometry in `m`, an SSS in `ss`.
-        double* common = nullptr;
-        if (key == "min_range")
-            common = m ? &m->minRange : ss ? &ss->minRange : &s.minRange;
-        else if (key == "max_range")
-            common = m ? &m->maxRange : ss ? &ss->maxRange : &s.maxRange;
-        else if (key == "sound_speed")
-            common = m ? &m->soundSpeed : ss ? &ss->soundSpeed : &s.soundSpeed;
-        else if (key == "frequency")
-            common = m ? &m->frequency : ss ? &ss->frequency : &s.frequency;
-        else if (key == "max_ping_rate")
-            common = m ? &m->maxPingRate : ss ? &ss->maxPingRate : &s.maxPingRate;
-        if (common) {
-            *common = scalar<double>(v, field);
-            soundSpeedGiven = soundSpeedGiven || key == "sound_speed";
+        if (key == "type" || key == "preset")
             continue;
-        }
-        if (key == "name")
+        else if (key == "name")
             spec.name = text(v, field);
-        else if (key == "acoustics")
-            readAcoustics(v, field, s.acoustics, soundSpeedFromWater);
-        else if (key == "type" || key == "preset")
-            continue;
         else if (key == "mount")
             spec.mount = yamlPose(v, field);
-        else if (key == "aperture_deg")
-            (m ? m->apertureVertical : s.apertureVertical) = deg2rad(scalar<double>(v, field));
-        else if (key == "bins")
-            (m ? m->bins : ss ? ss->bins : s.bins) = scalar<int>(v, field);
-        else if (key == "fov_deg")
-            s.fovHorizontal = deg2rad(scalar<double>(v, field));
-        else if (key == "beams")
-            s.beams = scalar<int>(v, field);
-        else if (key == "beam_width_deg") {
-            const double width = deg2rad(scalar<double>(v, field));
-            if (m)
-                m->beamWidth = width;
-            else
-                s.receiveBeamWidth = width;
-        } else if (key == "step_deg")
-            m->step = deg2rad(scalar<double>(v, field));
-        else if (key == "sector_start_deg")
-            m->sectorStart = deg2rad(scalar<double>(v, field));
-        else if (key == "sector_stop_deg")
-            m->sectorStop = deg2rad(scalar<double>(v, field));
-        else if (key == "mode")
-            m->mode = sonar::parseScanMode(text(v, field), field);
-        else if (key == "motor_step_time")
-            m->motorStepTime = scalar<double>(v, field);
-        else if (key == "horizontal_beamwidth_deg")
-            ss->horizontalBeamwidth = deg2rad(scalar<double>(v, field));
-        else if (key == "vertical_beamwidth_deg")
-            ss->verticalBeamwidth = deg2rad(scalar<double>(v, field));
-        else if (key == "tilt_deg")
-            ss->tilt = deg2rad(scalar<double>(v, field));
-        else if (key == "gain_db")
-            s.gainDb = scalar<double>(v, field);
-        else if (key == "seed")
-            s.seed = scalar<std::uint64_t>(v, field);
-        else if (key == "dtype")
-            s.sampleType = sonar::parseSampleType(text(v, field), field);
-        else if (key == "db_min")
-            s.dbMin = scalar<double>(v, field);
-        else if (key == "db_max")
-            s.dbMax = scalar<double>(v, field);
-        else if (key == "views")
-            s.views = scalar<int>(v, field);
+        else if (key == "acoustics")
+            readAcoustics(v, field, spec.fls.acoustics, soundSpeedFromWater);
         else if (key == "render_size") {
             if (!v.IsSequence() || v.size() != 2) throw ConfigError(field + ": expected [width, height]");
-            s.renderSize = sonar::RenderSize{scalar<int>(v[0], field), scalar<int>(v[1], field)};
-        } else
-            throw ConfigError(field + ": unknown key");
+            spec.fls.renderSize = sonar::RenderSize{scalar<int>(v[0], field), scalar<int>(v[1], field)};
+        } else if (const sonar::Field* f = sonar::findField(kind.fields(), key))
+            readField(*f, v, field, spec);
+        else
+            refuseSonarKey(kind, key, field);
+        soundSpeedGiven = soundSpeedGiven || key == "sound_speed";
     }
     if (soundSpeedFromWater && !soundSpeedGiven)
-        (m ? m->soundSpeed : ss ? ss->soundSpeed : s.soundSpeed) = acoustics::mackenzieSoundSpeed(s.acoustics.water);
-    if (m) s = sonar::beamConfig(*m, s);
-    if (ss) s = sonar::channelConfig(*ss, s);
+        spec.fls.soundSpeed = acoustics::mackenzieSoundSpeed(spec.fls.acoustics.water);
     return spec;
 }
 
@@ -433,10 +382,7 @@ void validate(const RunConfig& c) {
     for (std::size_t i = 0; i < c.sonars.size(); ++i) {
         const std::string at = "sonars[" + std::to_string(i) + "]";
         try {
-            // An MSIS's beam (an SSS's channel) is checked as part of it, under its own key names.
-            if (c.sonars[i].msis) sonar::validate(*c.sonars[i].msis);
-            if (c.sonars[i].sss) sonar::validate(*c.sonars[i].sss);
-            sonar::validate(c.sonars[i].fls);
+            sonar::validate(c.sonars[i]);
         } catch (const ConfigError& e) {
             throw ConfigError(at + "." + e.what());
         }

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "native/native_codec.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::daemon {
 
@@ -158,8 +159,12 @@ v1::Envelope Server::serverInfo() const {
     info.set_protocol_minor(protocol::kProtocolMinor);
     info.set_server_version(SONARSIM_VERSION);
     for (const char* c : {"lockstep", "stream.realtime", "stream.fast", "config.set", "pose.mount", "dtype.f32",
-                          "dtype.u16", "dtype.u8", "dtype.f32_db", "sonar.msis", "sonar.sss", "frame.first_returns"})
+                          "dtype.u16", "dtype.u8", "dtype.f32_db"})
         info.add_capabilities(c);
+    // Each kind beyond protocol 1.0's FLS.
+    for (const sonar::SonarKind* kind : sonar::sonarKinds())
+        if (kind != &sonar::defaultSonarKind()) info.add_capabilities("sonar." + kind->type());
+    info.add_capabilities("frame.first_returns");
     if (!config_.token.empty()) info.add_capabilities("auth.token");
     for (const auto& s : sonars_) *info.add_sonars() = native::toMessage(s.spec);
     info.set_scene(config_.scene.string());
@@ -257,12 +262,12 @@ void Server::handle(Session& session, const v1::Envelope& m) {
             case v1::Envelope::kSetConfig: {
                 const auto i = sonarNamed(session, rid, m.set_config().config().name());
                 if (!i) return;
+                const bool restart = native::restartsScan(sonars_[*i].spec, m.set_config().config());
                 sonars_[*i].spec = native::applyConfig(sonars_[*i].spec, m.set_config().config());
                 ++sonars_[*i].configsQueued;
                 ++session.configsInFlight;
                 updateDemand(*i);
-                renderer_->configure(session.id(), rid, *i, sonars_[*i].spec,
-                                     native::setsScan(m.set_config().config()));
+                renderer_->configure(session.id(), rid, *i, sonars_[*i].spec, restart);
                 return;  // answered once the render thread has it
             }
             case v1::Envelope::kPose: {

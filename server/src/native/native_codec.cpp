@@ -1,11 +1,19 @@
 #include "native/native_codec.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/reflection.h>
 
 #include "acoustics/decibels.hpp"
 #include "sonar/sample_encoding.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::native {
 
@@ -58,12 +66,103 @@ v1::DataType toMessage(sonar::SampleType type) {
 
 namespace {
 
-v1::SonarType typeOf(const sonar::SonarSpec& spec) {
-    return spec.msis ? v1::SONAR_TYPE_MSIS : spec.sss ? v1::SONAR_TYPE_SSS : v1::SONAR_TYPE_FLS;
+namespace pb = google::protobuf;
+
+std::string upper(std::string text) {
+    std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+    return text;
 }
 
-// An SSS's frames and config have two beams, port and starboard; its spec.fls is one channel's.
-constexpr std::uint32_t kSssBeams = 2;
+// The value of an enum that ends in _NAME: SONAR_TYPE_MSIS for msis, DATA_TYPE_F32_DB for f32_db.
+const pb::EnumValueDescriptor* enumValueNamed(const pb::EnumDescriptor& e, const std::string& name) {
+    const std::string suffix = "_" + upper(name);
+    for (int i = 0; i < e.value_count(); ++i) {
+        const std::string& n = e.value(i)->name();
+        if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+            return e.value(i);
+    }
+    return nullptr;
+}
+
+// A kind's SonarType is the one named after it.
+v1::SonarType typeOf(const sonar::SonarSpec& spec) {
+    const auto* v = enumValueNamed(*v1::SonarType_descriptor(), spec.kind->type());
+    if (!v) throw std::logic_error("protocol: no SonarType for the " + spec.kind->type() + " kind");
+    return v1::SonarType(v->number());
+}
+
+// The SonarConfig field of a table row; every row that names one names a real one (test_native_codec).
+const pb::FieldDescriptor& wireField(const sonar::Field& f) {
+    const pb::FieldDescriptor* d = v1::SonarConfig::descriptor()->FindFieldByName(f.proto);
+    if (!d) throw std::logic_error("field table: SonarConfig has no field " + f.proto);
+    return *d;
+}
+
+void writeField(v1::SonarConfig& m, const sonar::Field& f, const sonar::FieldValue& v) {
+    const pb::FieldDescriptor& d = wireField(f);
+    const pb::Reflection& r = *m.GetReflection();
+    switch (d.cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+            return r.SetDouble(&m, &d, std::get<double>(v) * f.perUnit);
+        case pb::FieldDescriptor::CPPTYPE_UINT32:
+            return r.SetUInt32(&m, &d, std::uint32_t(std::get<double>(v)));
+        case pb::FieldDescriptor::CPPTYPE_UINT64:
+            return r.SetUInt64(&m, &d, std::get<std::uint64_t>(v));
+        case pb::FieldDescriptor::CPPTYPE_ENUM: {
+            const auto* e = enumValueNamed(*d.enum_type(), std::get<std::string>(v));
+            if (!e) throw std::logic_error("protocol: " + d.name() + " has no value for " + std::get<std::string>(v));
+            return r.SetEnum(&m, &d, e);
+        }
+        default:
+            throw std::logic_error("field table: " + d.name() + " is of a type the codec does not map");
+    }
+}
+
+[[noreturn]] void invalid(const std::string& text) { throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, text); }
+
+// The value `m` sets in `d`, in the row's unit.
+sonar::FieldValue readField(const v1::SonarConfig& m, const pb::FieldDescriptor& d, const sonar::Field& f) {
+    const pb::Reflection& r = *m.GetReflection();
+    switch (d.cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+            return r.GetDouble(m, &d) / f.perUnit;
+        case pb::FieldDescriptor::CPPTYPE_UINT32: {
+            // Counts beyond int would wrap; they are refused by the row's limits.
+            const std::uint32_t v = r.GetUInt32(m, &d);
+            if (v > std::uint32_t(std::numeric_limits<int>::max()))
+                invalid(d.name() + ": must be within " + (f.limits ? f.limits->text() : "[0, 2^31)") + ", got " +
+                        std::to_string(v));
+            return double(v);
+        }
+        case pb::FieldDescriptor::CPPTYPE_UINT64:
+            return r.GetUInt64(m, &d);
+        case pb::FieldDescriptor::CPPTYPE_ENUM: {
+            const int number = r.GetEnumValue(m, &d);
+            for (const auto& choice : f.choices) {
+                const auto* e = enumValueNamed(*d.enum_type(), choice);
+                if (e && e->number() == number) return choice;
+            }
+            std::string names;
+            for (std::size_t i = 0; i < f.choices.size(); ++i)
+                names += (i == 0 ? "" : i + 1 == f.choices.size() ? " or " : ", ") + f.choices[i];
+            invalid(d.name() + ": " + std::to_string(number) + " is not " + names);
+        }
+        default:
+            throw std::logic_error("field table: " + d.name() + " is of a type the codec does not map");
+    }
+}
+
+// The fields of SonarConfig that every kind has, outside the table.
+bool everyKinds(const pb::FieldDescriptor& d) {
+    return d.name() == "name" || d.name() == "type" || d.name() == "mount" || d.name() == "acoustics";
+}
+
+// The row of `kind` that maps the wire field `d`, or null.
+const sonar::Field* rowOf(const sonar::SonarKind& kind, const pb::FieldDescriptor& d) {
+    for (const auto& f : kind.fields())
+        if (f.proto == d.name()) return &f;
+    return nullptr;
+}
 
 v1::AcousticTerms toMessage(const acoustics::AcousticConfig& a) {
     v1::AcousticTerms m;
@@ -90,63 +189,19 @@ v1::AcousticTerms toMessage(const acoustics::AcousticConfig& a) {
 }  // namespace
 
 v1::SonarConfig toMessage(const sonar::SonarSpec& spec) {
-    const auto& c = spec.fls;
     v1::SonarConfig m;
     m.set_name(spec.name);
     m.set_type(typeOf(spec));
     *m.mutable_mount() = toMessage(spec.mount);
-    m.set_fov(c.fovHorizontal);
-    m.set_aperture(c.apertureVertical);
-    m.set_beams(spec.sss ? kSssBeams : std::uint32_t(c.beams));
-    m.set_bins(std::uint32_t(c.bins));
-    m.set_min_range(c.minRange);
-    m.set_max_range(c.maxRange);
-    m.set_sound_speed(c.soundSpeed);
-    m.set_frequency(c.frequency);
-    m.set_gain_db(c.gainDb);
-    m.set_seed(c.seed);
-    m.set_max_ping_rate(c.maxPingRate);
-    m.set_dtype(toMessage(c.sampleType));
-    m.set_db_min(c.dbMin);
-    m.set_db_max(c.dbMax);
-    *m.mutable_acoustics() = toMessage(c.acoustics);
-    if (spec.sss) m.set_tilt(spec.sss->tilt);
-    if (spec.msis) {
-        const auto& s = *spec.msis;
-        m.set_step(s.step);
-        m.set_sector_start(s.sectorStart);
-        m.set_sector_stop(s.sectorStop);
-        m.set_scan_mode(s.mode == sonar::ScanMode::Sector ? v1::SCAN_MODE_SECTOR : v1::SCAN_MODE_CONTINUOUS);
-        m.set_motor_step_time(s.motorStepTime);
+    for (const auto& f : spec.kind->fields()) {
+        if (f.proto.empty()) continue;
+        if (const auto v = f.get(spec)) writeField(m, f, *v);
     }
+    *m.mutable_acoustics() = toMessage(spec.fls.acoustics);
     return m;
 }
 
 namespace {
-
-[[noreturn]] void invalid(const std::string& text) { throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, text); }
-
-// The MSIS fields of `u` into `m`; the fields both kinds have are the beam's.
-void applyScan(sonar::MsisConfig& m, const sonar::FlsConfig& beam, const v1::SonarConfig& u) {
-    if (u.has_beams() && u.beams() != 1) invalid("beams: an msis has one beam, got " + std::to_string(u.beams()));
-    m = sonar::withBeam(m, beam);
-    if (u.has_step()) m.step = u.step();
-    if (u.has_sector_start()) m.sectorStart = u.sector_start();
-    if (u.has_sector_stop()) m.sectorStop = u.sector_stop();
-    if (u.has_scan_mode()) {
-        switch (u.scan_mode()) {
-            case v1::SCAN_MODE_CONTINUOUS:
-                m.mode = sonar::ScanMode::Continuous;
-                break;
-            case v1::SCAN_MODE_SECTOR:
-                m.mode = sonar::ScanMode::Sector;
-                break;
-            default:
-                invalid("scan_mode: " + std::to_string(int(u.scan_mode())) + " is not continuous or sector");
-        }
-    }
-    if (u.has_motor_step_time()) m.motorStepTime = u.motor_step_time();
-}
 
 // The terms `u` sets, into `a`; validated later with the rest of the config.
 void applyTerms(acoustics::AcousticConfig& a, const v1::AcousticTerms& u) {
@@ -196,75 +251,35 @@ void applyTerms(acoustics::AcousticConfig& a, const v1::AcousticTerms& u) {
 
 }  // namespace
 
-bool setsScan(const v1::SonarConfig& u) {
-    return u.has_step() || u.has_sector_start() || u.has_sector_stop() || u.has_scan_mode();
+bool restartsScan(const sonar::SonarSpec& spec, const v1::SonarConfig& u) {
+    std::vector<const pb::FieldDescriptor*> given;
+    u.GetReflection()->ListFields(u, &given);
+    for (const auto* d : given)
+        if (const sonar::Field* f = rowOf(*spec.kind, *d); f && f->restartsScan) return true;
+    return false;
 }
 
 sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarConfig& u) {
     sonar::SonarSpec s = current;
-    auto& c = s.fls;
     if (u.type() != v1::SONAR_TYPE_UNSPECIFIED && u.type() != typeOf(current))
         invalid("type: a sonar's type cannot be changed");
-    if (!current.sss && u.has_tilt()) invalid("tilt: only an sss sonar has a tilt");
-    if (current.sss && u.has_beams() && u.beams() != kSssBeams)
-        invalid("beams: an sss has two beams (port and starboard), got " + std::to_string(u.beams()));
-    if (!current.msis && (setsScan(u) || u.has_motor_step_time()))
-        invalid("step, sector_start, sector_stop, scan_mode, motor_step_time: only an msis sonar has a scan");
     if (u.has_mount()) s.mount = fromMessage(u.mount(), "mount");
-    // Counts arrive as uint32; beyond int they would wrap, so they are refused here.
-    const auto count = [](std::uint32_t v, const char* field, int max) {
-        if (v > std::uint32_t(std::numeric_limits<int>::max()))
-            throw InvalidMessage(
-                v1::ERROR_CODE_INVALID_CONFIG,
-                std::string(field) + ": must be within [1, " + std::to_string(max) + "], got " + std::to_string(v));
-        return int(v);
-    };
-    if (u.has_fov()) c.fovHorizontal = u.fov();
-    if (u.has_aperture()) c.apertureVertical = u.aperture();
-    if (u.has_beams()) c.beams = count(u.beams(), "beams", sonar::FlsLimits::kMaxBeams);
-    if (u.has_bins()) c.bins = count(u.bins(), "bins", sonar::FlsLimits::kMaxBins);
-    if (u.has_min_range()) c.minRange = u.min_range();
-    if (u.has_max_range()) c.maxRange = u.max_range();
-    if (u.has_sound_speed()) c.soundSpeed = u.sound_speed();
-    if (u.has_frequency()) c.frequency = u.frequency();
-    if (u.has_gain_db()) c.gainDb = u.gain_db();
-    if (u.has_seed()) c.seed = u.seed();
-    if (u.has_max_ping_rate()) c.maxPingRate = u.max_ping_rate();
-    if (u.has_dtype()) {
-        switch (u.dtype()) {
-            case v1::DATA_TYPE_F32:
-                c.sampleType = sonar::SampleType::F32;
-                break;
-            case v1::DATA_TYPE_U16:
-                c.sampleType = sonar::SampleType::U16;
-                break;
-            case v1::DATA_TYPE_U8:
-                c.sampleType = sonar::SampleType::U8;
-                break;
-            case v1::DATA_TYPE_F32_DB:
-                c.sampleType = sonar::SampleType::F32Db;
-                break;
-            default:
-                throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG,
-                                     "dtype: " + std::to_string(int(u.dtype())) + " is not f32, u16, u8 or f32_db");
+    std::vector<const pb::FieldDescriptor*> given;
+    u.GetReflection()->ListFields(u, &given);
+    for (const auto* d : given) {
+        if (everyKinds(*d)) continue;
+        const sonar::Field* f = rowOf(*current.kind, *d);
+        if (!f) invalid(d->name() + ": not a field of an " + current.kind->type() + " sonar");
+        try {
+            f->set(s, readField(u, *d, *f));
+        } catch (const sonar::ConfigError& e) {
+            const std::string what = e.what();
+            invalid(what.rfind(f->key + ":", 0) == 0 ? d->name() + what.substr(f->key.size()) : what);
         }
     }
-    if (u.has_db_min()) c.dbMin = u.db_min();
-    if (u.has_db_max()) c.dbMax = u.db_max();
-    if (u.has_acoustics()) applyTerms(c.acoustics, u.acoustics());
+    if (u.has_acoustics()) applyTerms(s.fls.acoustics, u.acoustics());
     try {
-        if (s.msis) {
-            applyScan(*s.msis, c, u);
-            sonar::validate(*s.msis);
-            c = sonar::beamConfig(*s.msis, c);
-        }
-        if (s.sss) {
-            *s.sss = sonar::withChannel(*s.sss, c);
-            if (u.has_tilt()) s.sss->tilt = u.tilt();
-            sonar::validate(*s.sss);
-            c = sonar::channelConfig(*s.sss, c);
-        }
-        sonar::validate(c);
+        sonar::validate(s);
     } catch (const sonar::ConfigError& e) {
         throw InvalidMessage(v1::ERROR_CODE_INVALID_CONFIG, e.what());
     }
@@ -283,7 +298,7 @@ v1::SonarFrame toMessage(const sonar::SonarFrame& f, const sonar::SonarSpec& spe
     m.mutable_tx_beamwidths()->Resize(int(f.beams()), float(f.aperture));
     m.mutable_rx_beamwidths()->Resize(int(f.beams()), float(f.beamWidth));
     m.mutable_beam_azimuths()->Add(f.beamAzimuths.begin(), f.beamAzimuths.end());
-    m.mutable_beam_elevations()->Resize(int(f.beams()), spec.sss ? float(-spec.sss->tilt) : 0.0f);
+    m.mutable_beam_elevations()->Resize(int(f.beams()), f.beamElevation);
     m.mutable_ranges()->Add(f.binRanges.begin(), f.binRanges.end());
     m.set_bin_length(f.binLength);
     m.set_beams(std::uint32_t(f.beams()));
@@ -297,6 +312,7 @@ v1::SonarFrame toMessage(const sonar::SonarFrame& f, const sonar::SonarSpec& spe
         m.add_first_return_intensities(r.intensity);
         m.add_first_return_confidences(r.confidence);
     }
+    m.mutable_bottom_depths()->Add(f.bottomDepths.begin(), f.bottomDepths.end());
     return m;
 }
 

@@ -32,9 +32,9 @@ v1::SonarConfig toMessage(const sonar::SonarSpec& spec);
 // `current` with the fields that `update` sets, validated; throws
 // InvalidMessage(INVALID_CONFIG) naming the field.
 sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarConfig& update);
-// Whether `update` sets a field of an MSIS's scan (step, sector_start,
-// sector_stop, scan_mode): such an update restarts the scan from sector_start.
-bool setsScan(const v1::SonarConfig& update);
+// Whether `update` sets a field that restarts a scanning head's scan (an
+// MSIS's step, sector_start, sector_stop, scan_mode): its table says which.
+bool restartsScan(const sonar::SonarSpec& spec, const v1::SonarConfig& update);
 
 // The frame, with its samples in the config's sample type.
 v1::SonarFrame toMessage(const sonar::SonarFrame& frame, const sonar::SonarSpec& spec);

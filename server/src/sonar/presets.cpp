@@ -1,8 +1,10 @@
 #include "sonar/presets.hpp"
 
-#include <array>
+#include <algorithm>
 
 #include "acoustics/beam_pattern.hpp"
+#include "sonar/msis/msis_kind.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::sonar {
 
@@ -14,28 +16,26 @@ namespace {
 // - 1497 m/s: Rock base-types' speed of sound, which the decode used (§4);
 // - 300 kHz, 25 °C, salinity 0, pH 8: the orogen tasks' attenuation defaults (§5);
 // - bins from 0 m: the Cerqueira simulator's bins span [0, range] (§4).
-void cerqueira2016(SonarSpec& spec) {
+void cerqueira2016Common(SonarSpec& spec) {
     auto& a = spec.fls.acoustics;
     a.law = acoustics::EchoLaw::Cerqueira2016;
     a.absorption = true;
     a.water.temperature = 25.0;
     a.water.salinity = 0.0;
     a.water.pH = 8.0;
-    if (spec.msis) {
-        spec.msis->soundSpeed = 1497.0;
-        spec.msis->frequency = 300e3;
-        spec.msis->minRange = 0.0;
-        return;
-    }
+    spec.fls.soundSpeed = 1497.0;
+    spec.fls.frequency = 300e3;
+    spec.fls.minRange = 0.0;
+}
+
+void cerqueira2016Fls(SonarSpec& spec) {
+    cerqueira2016Common(spec);
     auto& f = spec.fls;
     f.fovHorizontal = deg2rad(120.0);
     f.apertureVertical = deg2rad(20.0);
     f.beams = 256;
     f.bins = 500;
-    f.minRange = 0.0;
     f.maxRange = 50.0;
-    f.soundSpeed = 1497.0;
-    f.frequency = 300e3;
 }
 
 // A real imaging head: its geometry, its receive beams, and its side lobes
@@ -108,25 +108,7 @@ void oculusM1200dHf(SonarSpec& spec) {
 // maximum range was not either: max_range stays the config's.
 void gemini720is(SonarSpec& spec) { realHead(spec.fls, 720e3, 120.0, 20.0, 480, 1.0, 30.0); }
 
-enum class Fits { Fls, Msis, Either };
-
-struct Preset {
-    const char* name;
-    Fits fits;
-    void (*apply)(SonarSpec&);
-};
-
-void ping360(SonarSpec& spec) { *spec.msis = ping360Config(); }
-
-constexpr std::array<Preset, 7> kPresets{{
-    {"cerqueira2016", Fits::Either, cerqueira2016},
-    {"ping360", Fits::Msis, ping360},
-    {"oculus_m750d_lf", Fits::Fls, oculusM750dLf},
-    {"oculus_m750d_hf", Fits::Fls, oculusM750dHf},
-    {"oculus_m1200d_lf", Fits::Fls, oculusM1200dLf},
-    {"oculus_m1200d_hf", Fits::Fls, oculusM1200dHf},
-    {"gemini_720is", Fits::Fls, gemini720is},
-}};
+void ping360(SonarSpec& spec) { setMsis(spec, ping360Config()); }
 
 }  // namespace
 
@@ -158,20 +140,31 @@ FlsConfig echoSounderBeam() {
     return c;
 }
 
+std::vector<Preset> flsPresets() {
+    return {{"cerqueira2016", cerqueira2016Fls},  {"oculus_m750d_lf", oculusM750dLf},
+            {"oculus_m750d_hf", oculusM750dHf},   {"oculus_m1200d_lf", oculusM1200dLf},
+            {"oculus_m1200d_hf", oculusM1200dHf}, {"gemini_720is", gemini720is}};
+}
+
+std::vector<Preset> msisPresets() { return {{"cerqueira2016", cerqueira2016Common}, {"ping360", ping360}}; }
+
 void applyPreset(const std::string& name, SonarSpec& spec, const std::string& field) {
-    std::string known;
-    for (const Preset& p : kPresets) {
-        if (name == p.name) {
-            if (spec.sss) throw ConfigError(field + ": " + name + " is not a preset of an sss sonar (none is yet)");
-            const Fits kind = spec.msis ? Fits::Msis : Fits::Fls;
-            if (p.fits != Fits::Either && p.fits != kind)
-                throw ConfigError(field + ": " + name + " is an " + (spec.msis ? "fls" : "msis") +
-                                  " preset; this sonar is an " + (spec.msis ? "msis" : "fls"));
-            return p.apply(spec);
+    for (const Preset& p : spec.kind->presets())
+        if (p.name == name) return p.apply(spec);
+    std::string owners;
+    std::vector<std::string> known;
+    for (const SonarKind* kind : sonarKinds()) {
+        for (const Preset& p : kind->presets()) {
+            if (p.name == name) owners += (owners.empty() ? "" : " or ") + kind->type();
+            if (std::find(known.begin(), known.end(), p.name) == known.end()) known.push_back(p.name);
         }
-        known += (known.empty() ? "" : ", ") + std::string(p.name);
     }
-    throw ConfigError(field + ": unknown preset '" + name + "' (known: " + known + ")");
+    if (!owners.empty())
+        throw ConfigError(field + ": " + name + " is a preset of an " + owners + " sonar; this sonar is an " +
+                          spec.kind->type());
+    std::string names;
+    for (const auto& n : known) names += (names.empty() ? "" : ", ") + n;
+    throw ConfigError(field + ": unknown preset '" + name + "' (known: " + names + ")");
 }
 
 FlsConfig presetFls(const std::string& name) {

@@ -4,7 +4,8 @@
 
 #include <string>
 
-#include "sonar/sonar_spec.hpp"
+#include "sonar/msis/msis_config.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::sonar {
 
@@ -14,8 +15,11 @@ namespace sonarsim::sonar {
 // oculus_m750d_lf, oculus_m750d_hf, oculus_m1200d_lf, oculus_m1200d_hf,
 // gemini_720is (FLS): real imaging heads, with their receive beams and the
 // beam pattern on (sources in presets.cpp).
-// Throws ConfigError("<field>: ...") for an unknown name, or one that does
-// not fit the sonar's type.
+// A kind's presets are its SonarKind::presets(); the FLS's and the MSIS's
+// are these. Throws ConfigError("<field>: ...") for an unknown name, or
+// one of another kind's.
+std::vector<Preset> flsPresets();
+std::vector<Preset> msisPresets();
 void applyPreset(const std::string& name, SonarSpec& spec, const std::string& field);
 
 // An FLS preset over FlsConfig's defaults: what a device head that emulates

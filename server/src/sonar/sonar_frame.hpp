@@ -30,9 +30,13 @@ struct SonarFrame {
     double aperture = 0.0;                 // rad, vertical (true-elevation) aperture
     double binLength = 0.0;                // m, range extent of each bin
     std::vector<float> beamAzimuths;       // rad, centre of each beam, positive to starboard
+    float beamElevation = 0.0f;            // rad, every beam's axis above the sonar's x–y plane (an SSS's: −tilt)
     std::vector<float> binRanges;          // m, centre of each bin
     std::vector<float> data;               // beams × bins, beam-major: data[beam * bins + bin]
     std::vector<BeamReturn> firstReturns;  // one per beam, or none (a kind that reports none)
+    // m, per beam, the first return's depth below the sonar (along its −z):
+    // a kind whose beams lie in a known plane (an MBES) knows it; empty otherwise.
+    std::vector<float> bottomDepths;
 
     std::size_t beams() const { return beamAzimuths.size(); }
     std::size_t bins() const { return binRanges.size(); }

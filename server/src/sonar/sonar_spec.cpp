@@ -1,9 +1,9 @@
 #include "sonar/sonar_spec.hpp"
 
-#include "sonar/msis/scan_schedule.hpp"
+#include "sonar/sonar_kind.hpp"
 
 namespace sonarsim::sonar {
 
-double SonarSpec::pingRate() const { return msis ? 1.0 / pingInterval(*msis, 1) : fls.pingRate(); }
+double SonarSpec::pingRate() const { return kind->pingRate(*this); }
 
 }  // namespace sonarsim::sonar

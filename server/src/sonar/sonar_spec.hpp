@@ -1,31 +1,74 @@
-// One sonar of the vehicle: its name, where it is mounted, its parameters.
+// One sonar of the vehicle: its name, where it is mounted, its kind, the
+// beam it renders and what else its kind needs.
 #pragma once
 
-#include <optional>
+#include <memory>
+#include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 #include "geometry/pose.hpp"
 #include "sonar/fls_config.hpp"
-#include "sonar/msis/msis_config.hpp"
-#include "sonar/sss/sss_config.hpp"
 
 namespace sonarsim::sonar {
 
+class SonarKind;
+
+// The first kind registered (sonar/sonar_kinds.cpp): a forward-looking sonar.
+const SonarKind& defaultSonarKind();
+
+// What a kind keeps besides the beam: an MSIS's scan, an SSS's tilt. A
+// copyable box, so that a SonarSpec is a value like any other config.
+class KindOptions {
+public:
+    KindOptions() = default;
+    template <typename T>
+    explicit KindOptions(T value) : held_(std::make_unique<Held<T>>(std::move(value))) {}
+    KindOptions(const KindOptions& o) : held_(o.held_ ? o.held_->clone() : nullptr) {}
+    KindOptions& operator=(const KindOptions& o) {
+        held_ = o.held_ ? o.held_->clone() : nullptr;
+        return *this;
+    }
+    KindOptions(KindOptions&&) noexcept = default;
+    KindOptions& operator=(KindOptions&&) noexcept = default;
+
+    // Throws std::logic_error when it holds no T: a spec built for another kind.
+    template <typename T>
+    T& as() {
+        auto* held = dynamic_cast<Held<T>*>(held_.get());
+        if (!held) throw std::logic_error(std::string("sonar spec: holds no ") + typeid(T).name());
+        return held->value;
+    }
+    template <typename T>
+    const T& as() const {
+        return const_cast<KindOptions*>(this)->as<T>();
+    }
+
+private:
+    struct Base {
+        virtual ~Base() = default;
+        virtual std::unique_ptr<Base> clone() const = 0;
+    };
+    template <typename T>
+    struct Held final : Base {
+        explicit Held(T v) : value(std::move(v)) {}
+        std::unique_ptr<Base> clone() const override { return std::make_unique<Held>(value); }
+        T value;
+    };
+    std::unique_ptr<Base> held_;
+};
+
 struct SonarSpec {
     std::string name = "fls";
-    Pose mount;  // sonar (FLU) in the vehicle body (FLU); an MSIS: its head at angle 0; an SSS: x forward
-    // A forward-looking sonar's parameters. For an MSIS: its one beam,
-    // beamConfig(*msis, fls), which carries the output fields (gain, seed,
-    // dtype, dB window) that MsisConfig does not have. For an SSS: the beam
-    // of each of its two channels, channelConfig(*sss, fls), likewise.
+    Pose mount;  // sonar (FLU) in the vehicle body (FLU); each kind says where its beams point from it
+    // The beam the renderer sees: an FLS's fan; an MSIS's one beam; an SSS's
+    // channel (each of two). Every field a kind shares with it (bins,
+    // ranges, widths, output) lives here and only here.
     FlsConfig fls;
-    std::optional<MsisConfig> msis;  // set for a mechanical scanning sonar
-    std::optional<SssConfig> sss;    // set for a side-scan sonar
+    const SonarKind* kind = &defaultSonarKind();
+    KindOptions options;  // the kind's own fields (its folder's config type)
 
-    bool isMsis() const { return msis.has_value(); }
-    // The fastest it pings: an FLS (and an SSS, both channels at once) once
-    // per round trip (capped); an MSIS once per round trip plus one motor
-    // step (capped), as ScanSchedule times it.
+    // The fastest it pings, as its kind times it.
     double pingRate() const;
 };
 

@@ -1,9 +1,11 @@
 #include "sonar/msis/msis_model.hpp"
 
+#include "sonar/msis/msis_kind.hpp"
+
 namespace sonarsim::sonar {
 
 MsisModel::MsisModel(const SonarSpec& spec, const RenderResources& resources)
-    : beam_(spec, resources), scan_(spec.msis.value()) {}
+    : beam_(spec, resources), scan_(msisConfig(spec)) {}
 
 SonarModel::Finish MsisModel::render(const Pose& sonarPose, double stamp) {
     const ScanPing head = scan_.next();
@@ -18,7 +20,7 @@ SonarModel::Finish MsisModel::render(const Pose& sonarPose, double stamp) {
 
 void MsisModel::configure(const SonarSpec& spec, bool restartScan) {
     std::optional<ScanSchedule> restarted;
-    if (restartScan) restarted.emplace(spec.msis.value());  // throws before anything changed
+    if (restartScan) restarted.emplace(msisConfig(spec));  // throws before anything changed
     beam_.configure(spec, restartScan);
     if (restarted) scan_ = *restarted;
 }

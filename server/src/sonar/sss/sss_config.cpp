@@ -43,6 +43,7 @@ SonarFrame sideScanPing(const SssConfig& c, const Pose& sonarPose,
                          starboard.beamAzimuths[0] + float(channelAzimuth(SssChannel::Starboard))};
     port.data.insert(port.data.end(), starboard.data.begin(), starboard.data.end());
     port.sonarPose = sonarPose;
+    port.beamElevation = -float(c.tilt);
     return port;
 }
 

@@ -1,9 +1,11 @@
 #include "sonar/sss/sss_model.hpp"
 
+#include "sonar/sss/sss_kind.hpp"
+
 namespace sonarsim::sonar {
 
 SssModel::SssModel(const SonarSpec& spec, const RenderResources& resources)
-    : channel_(spec, resources, false), config_(spec.sss.value()) {}
+    : channel_(spec, resources, false), config_(sssConfig(spec)) {}
 
 SonarModel::Finish SssModel::render(const Pose& sonarPose, double stamp) {
     StageTimings both;
@@ -21,7 +23,7 @@ SonarModel::Finish SssModel::render(const Pose& sonarPose, double stamp) {
 }
 
 void SssModel::configure(const SonarSpec& spec, bool restartScan) {
-    const SssConfig next = spec.sss.value();
+    const SssConfig next = sssConfig(spec);
     channel_.configure(spec, restartScan);
     config_ = next;
 }
