@@ -81,6 +81,7 @@ add_library(sonarsim_core STATIC
   ${SONARSIM_HEAD_SOURCES}
   src/native/native_codec.cpp
   src/io/endpoint.cpp
+  src/io/channel_driver.cpp
   src/io/listeners.cpp
 )
 target_include_directories(sonarsim_core PUBLIC src ${OPENSCENEGRAPH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})

@@ -18,94 +18,56 @@ HeadSession::HeadSession(std::uint64_t id, std::unique_ptr<io::ByteChannel> chan
                          std::unique_ptr<heads::DeviceHead> head, HeadTiming timing, PingRequester requestPing,
                          asio::io_context& io)
     : id_(id),
-      channel_(std::move(channel)),
       head_(std::move(head)),
       timing_(timing),
       requestPing_(std::move(requestPing)),
       io_(io),
-      retry_(io),
       delay_(io),
-      pace_(io),
-      deadline_(io) {}
+      driver_(std::move(channel), io,
+              {[this](const char* data, std::size_t size) {
+                   if (!stopping_) act(head_->receive({data, size}));  // later input is discarded
+               },
+               [this] { head_->onLineLost(); },
+               // A host that hangs up is gone, as from a device: nothing more is sent to it.
+               [this] { driver_.end(); }, [this](const io::ChannelDriver::Outgoing&, bool) { written(); }, nullptr,
+               [this] {
+                   delay_.cancel();
+                   if (onClosed) onClosed(id_);
+               }}) {
+    driver_.pace(timing.lineRate);
+}
 
 void HeadSession::start() {
+    driver_.start(shared_from_this());
     act(head_->start());
-    read();
-}
-
-void HeadSession::read() {
-    auto self = shared_from_this();
-    channel_->asyncReadSome(asio::buffer(readBuffer_), [this, self](const std::error_code& ec, std::size_t n) {
-        if (ec == asio::error::operation_aborted) return;
-        if (ec && !channel_->isLine()) return close();
-        if (ec) {
-            // The other end closed the line, which stays for its return.
-            if (!lineLost_) head_->onLineLost();
-            lineLost_ = true;
-            retry_.expires_after(std::chrono::milliseconds(100));
-            retry_.async_wait([this, self](const std::error_code& e) {
-                if (!e) read();
-            });
-            return;
-        }
-        lineLost_ = false;
-        if (state_ == State::Open) act(head_->receive({readBuffer_.data(), n}));  // later input is discarded
-        read();
-    });
-}
-
-void HeadSession::close() {
-    if (state_ == State::Closed) return;
-    state_ = State::Closed;
-    delay_.cancel();
-    pace_.cancel();
-    retry_.cancel();
-    deadline_.cancel();
-    channel_->close();
-    if (onClosed) onClosed(id_);
 }
 
 void HeadSession::stop(std::chrono::seconds deadline) {
-    if (state_ != State::Open) return;
-    state_ = State::Stopping;
+    if (stopping_) return;
+    stopping_ = true;
     delay_.cancel();
     deferred_.reset();
-    // A message still waiting for the line's pace has not reached the line: it goes with the rest.
-    if (pace_.cancel() > 0) writing_ = false;
-    queue_.erase(queue_.begin() + (writing_ ? 1 : 0), queue_.end());
-    if (!channel_->isLine()) {
-        deadline_.expires_after(deadline);
-        deadline_.async_wait([this, self = shared_from_this()](const std::error_code& e) {
-            if (!e) close();
-        });
-    }
-    finishIfFlushed();
-}
-
-void HeadSession::finishIfFlushed() {
-    if (state_ != State::Stopping || writing_ || channel_->isLine()) return;
-    // FIN, then read (and discard) until the peer closes too (read() closes
-    // then) or the deadline: a close with unread input would reset the connection.
-    channel_->shutdownSend();
+    driver_.dropUnsent([](const io::ChannelDriver::Outgoing&) { return true; });
+    driver_.closeAfterFlush(deadline);
 }
 
 void HeadSession::act(heads::Reaction reaction) {
-    if (state_ != State::Open) return;
+    if (stopping_ || !driver_.open()) return;
     for (auto& m : reaction.messages) {
-        if (queue_.size() >= kMaxQueued) {
+        if (queued_ >= kMaxQueued) {
             // A host that sends but does not read: what it would not read is dropped, not kept.
-            if (!dropping_) std::cerr << "sonarsimd: " << channel_->peer() << ": not read; dropping replies\n";
+            if (!dropping_) std::cerr << "sonarsimd: " << peer() << ": not read; dropping replies\n";
             dropping_ = true;
             continue;
         }
         dropping_ = false;
-        queue_.push_back(std::move(m));
+        ++queued_;
+        driver_.send({std::make_shared<const std::string>(std::move(m))});
     }
-    if (!writing_) write();
     if (!reaction.ping) return;
     // A line slower than the pings: the next ping waits until the line has
     // caught up, as a device's transmit buffer holds it back.
-    if (queue_.size() > kPingBacklog)
+    if (queued_ > kPingBacklog)
         deferred_ = reaction.ping;
     else
         order(*reaction.ping);
@@ -130,12 +92,12 @@ void HeadSession::order(const heads::PingOrder& order) {
     auto self = shared_from_this();
     delay_.expires_at(at);
     delay_.async_wait([this, self, ask](const std::error_code& e) {
-        if (!e && state_ == State::Open) ask();  // the wait may have ended just before a stop
+        if (!e && !stopping_ && driver_.open()) ask();  // the wait may have ended just before a stop
     });
 }
 
 void HeadSession::onFrame(const sonar::SonarFrame& frame, std::uint64_t order) {
-    if (order != orders_ || state_ != State::Open) return;
+    if (order != orders_ || stopping_ || !driver_.open()) return;
     heads::Reaction reaction;
     try {
         reaction = head_->onFrame(frame);
@@ -162,40 +124,21 @@ void HeadSession::onRenderFailed(const std::string& why, std::uint64_t order) {
     // The head has nothing to say for a failed ping; a client times out as on
     // hardware that did not answer. The ping is tried again a second later,
     // so that a streaming head does not fall silent for good.
-    std::cerr << "sonarsimd: " << channel_->peer() << ": " << why << "\n";
-    if (order != orders_ || state_ != State::Open || !lastOrder_) return;
+    std::cerr << "sonarsimd: " << peer() << ": " << why << "\n";
+    if (order != orders_ || stopping_ || !driver_.open() || !lastOrder_) return;
     heads::PingOrder retry = *lastOrder_;
     retry.delay = kRetryDelay;
     this->order(retry);
 }
 
-void HeadSession::write() {
-    if (queue_.empty() || state_ == State::Closed) {
-        writing_ = false;
-        return finishIfFlushed();
+void HeadSession::written() {
+    // An error means nobody is on the line: what was sent is lost, as on a real line.
+    --queued_;
+    if (deferred_ && queued_ <= kPingBacklog) {
+        const heads::PingOrder next = *deferred_;
+        deferred_.reset();
+        order(next);
     }
-    writing_ = true;
-    auto self = shared_from_this();
-    const auto send = [this, self] {
-        // An error means nobody is on the line: what was sent is lost, as on a real line.
-        channel_->asyncWrite(asio::buffer(queue_.front()), [this, self](const std::error_code&, std::size_t) {
-            if (state_ == State::Closed) return;
-            queue_.pop_front();
-            if (deferred_ && queue_.size() <= kPingBacklog) {
-                const heads::PingOrder next = *deferred_;
-                deferred_.reset();
-                order(next);
-            }
-            write();
-        });
-    };
-    if (timing_.lineRate <= 0.0) return send();
-    // A message is on the line once its last byte is: it goes when the line would have carried it.
-    lineFree_ = std::max(lineFree_, Clock::now()) + seconds(double(queue_.front().size()) / timing_.lineRate);
-    pace_.expires_at(lineFree_);
-    pace_.async_wait([send](const std::error_code& e) {
-        if (!e) send();
-    });
 }
 
 }  // namespace sonarsim::daemon

@@ -5,15 +5,13 @@
 // the line's rate.
 #pragma once
 
-#include <array>
 #include <chrono>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
 
 #include "heads/device_head.hpp"
-#include "io/byte_channel.hpp"
+#include "io/channel_driver.hpp"
 #include "sonar/fls_config.hpp"
 
 namespace sonarsim::daemon {
@@ -34,8 +32,8 @@ public:
                 HeadTiming timing, PingRequester requestPing, asio::io_context& io);
     void start();
     std::uint64_t id() const { return id_; }
-    bool isLine() const { return channel_->isLine(); }
-    std::string peer() const { return channel_->peer(); }
+    bool isLine() const { return driver_.isLine(); }
+    std::string peer() const { return driver_.channel().peer(); }
     // The daemon is stopping, as a device switched off: no more pings, the
     // message being written is finished and those queued behind it dropped.
     // Then a TCP connection is shut down (FIN, then the peer's, at most
@@ -54,36 +52,26 @@ public:
     std::function<void(std::uint64_t)> onClosed;
 
 private:
-    void read();
-    void close();
-    void finishIfFlushed();
     void act(heads::Reaction reaction);
     void order(const heads::PingOrder& order);
-    void write();
+    void written();
 
     std::uint64_t id_;
-    std::unique_ptr<io::ByteChannel> channel_;
     std::unique_ptr<heads::DeviceHead> head_;
     HeadTiming timing_;
     PingRequester requestPing_;
     asio::io_context& io_;
-    double azimuth_ = 0.0;                              // rad, where the head points now
-    std::optional<heads::PingOrder> lastOrder_;         // the ping the head waits for
-    std::optional<heads::PingOrder> deferred_;          // a ping waiting for the line to catch up
-    std::uint64_t orders_ = 0;                          // pings ordered; the last is the one the head waits for
-    bool lineLost_ = false;                             // the other end has closed the line
-    std::chrono::steady_clock::time_point pingAt_{};    // the last ping went out
-    std::chrono::steady_clock::time_point replyAt_{};   // the echo of the ping in flight is back
-    std::chrono::steady_clock::time_point lineFree_{};  // the line has carried what was sent
-    std::array<char, 4096> readBuffer_{};
-    std::deque<std::string> queue_;  // whole messages; the front is being written while writing_
-    bool writing_ = false;
-    enum class State { Open, Stopping, Closed } state_ = State::Open;
-    bool dropping_ = false;        // replies are being dropped: said once, until the queue has room again
-    asio::steady_timer retry_;     // a line's pause after a read error
-    asio::steady_timer delay_;     // the head's delay or ping interval, and the motor, before a ping
-    asio::steady_timer pace_;      // the line's rate, between frames
-    asio::steady_timer deadline_;  // for stop()'s close
+    double azimuth_ = 0.0;                             // rad, where the head points now
+    std::optional<heads::PingOrder> lastOrder_;        // the ping the head waits for
+    std::optional<heads::PingOrder> deferred_;         // a ping waiting for the line to catch up
+    std::uint64_t orders_ = 0;                         // pings ordered; the last is the one the head waits for
+    std::chrono::steady_clock::time_point pingAt_{};   // the last ping went out
+    std::chrono::steady_clock::time_point replyAt_{};  // the echo of the ping in flight is back
+    std::size_t queued_ = 0;                           // messages queued, the one being written included
+    bool stopping_ = false;
+    bool dropping_ = false;     // replies are being dropped: said once, until the queue has room again
+    asio::steady_timer delay_;  // the head's delay or ping interval, and the motor, before a ping
+    io::ChannelDriver driver_;
 };
 
 }  // namespace sonarsim::daemon

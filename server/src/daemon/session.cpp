@@ -9,48 +9,26 @@ namespace sonarsim::daemon {
 
 Session::Session(std::uint64_t id, std::unique_ptr<io::ByteChannel> channel, Server& server, int queueDepth)
     : id_(id),
-      channel_(std::move(channel)),
       server_(server),
       queueDepth_(std::size_t(queueDepth)),
-      retry_(server.io()),
-      deadline_(server.io()) {}
+      driver_(std::move(channel), server.io(),
+              {[this](const char* data, std::size_t size) { onBytes(data, size); },
+               // Whoever opens the line next has not shown the token.
+               [this] { authorized = false; },
+               // A client that only half-closed still gets the replies it is owed.
+               [this] { closeAfterFlush(std::chrono::seconds(30)); },
+               [this](const io::ChannelDriver::Outgoing& m, bool ok) { written(m, ok); },
+               [this] { return pingsInFlight == 0 && configsInFlight == 0; }, [this] { server_.remove(id_); }}) {}
 
-void Session::start() { read(); }
-
-void Session::read() {
-    if (state_ == State::Ended || readDone_) return;
-    auto self = shared_from_this();
-    channel_->asyncReadSome(asio::buffer(readBuffer_), [this, self](const std::error_code& ec, std::size_t n) {
-        if (state_ == State::Ended) return;
-        if (ec) {
-            if (channel_->isLine()) {
-                // A line stays: wait for its other end to come back. Whoever
-                // opens it next has not shown the token.
-                authorized = false;
-                retry_.expires_after(std::chrono::milliseconds(100));
-                retry_.async_wait([this, self](const std::error_code& e) {
-                    if (!e) read();
-                });
-                return;
-            }
-            readDone_ = true;
-            // A client that only half-closed still gets the replies it is owed.
-            if (ec == asio::error::eof && state_ == State::Open) return closeAfterFlush(std::chrono::seconds(30));
-            if (ec == asio::error::eof && state_ == State::Flushing) return;  // finishIfFlushed ends it
-            return end();
-        }
-        if (state_ == State::Open) onBytes(readBuffer_.data(), n);  // later input is discarded
-        read();
-    });
-}
+void Session::start() { driver_.start(shared_from_this()); }
 
 void Session::onBytes(const char* data, std::size_t size) {
-    const bool line = channel_->isLine();
+    const bool line = driver_.isLine();
     if (line)
         lineDecoder_.feed(data, size);
     else
         streamDecoder_.feed(data, size);
-    while (state_ == State::Open) {
+    while (driver_.open()) {
         std::optional<std::string> payload;
         try {
             payload = line ? lineDecoder_.next() : streamDecoder_.next();
@@ -73,7 +51,7 @@ void Session::onBytes(const char* data, std::size_t size) {
 }
 
 void Session::send(const v1::Envelope& message) {
-    enqueue(std::make_shared<const std::string>(protocol::encodeFrame(message)), false, false);
+    enqueue(std::make_shared<const std::string>(protocol::encodeFrame(message)), 0);
 }
 
 void Session::sendError(std::uint64_t requestId, v1::ErrorCode code, const std::string& text) {
@@ -86,13 +64,14 @@ void Session::sendError(std::uint64_t requestId, v1::ErrorCode code, const std::
 }
 
 void Session::sendFrame(std::shared_ptr<const std::string> frame, bool stream) {
-    enqueue(std::move(frame), stream, true);
+    enqueue(std::move(frame), kSonarFrame | (stream ? kStream : 0));
 }
 
-void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, bool sonarFrame) {
-    if (state_ == State::Ended || state_ == State::Draining) return;
-    if (stream && state_ != State::Open) return;  // a closing session takes replies only
-    if (channel_->isLine()) {
+void Session::enqueue(std::shared_ptr<const std::string> frame, std::uint8_t tag) {
+    const bool stream = tag & kStream;
+    if (!driver_.takesReplies()) return;
+    if (stream && !driver_.open()) return;  // a closing session takes replies only
+    if (driver_.isLine()) {
         std::string encoded = protocol::cobsEncode(*frame);
         encoded.push_back('\0');
         frame = std::make_shared<const std::string>(std::move(encoded));
@@ -100,89 +79,34 @@ void Session::enqueue(std::shared_ptr<const std::string> frame, bool stream, boo
     if (stream) {
         // Drop policy: keep the newest frames; the oldest queued stream frame
         // (not one already being written) goes first.
-        std::size_t queued = 0;
-        for (std::size_t i = writing_ ? 1 : 0; i < queue_.size(); ++i) queued += queue_[i].stream;
-        if (queued >= queueDepth_) {
-            for (auto it = queue_.begin() + (writing_ ? 1 : 0); it != queue_.end(); ++it) {
-                if (it->stream) {
-                    queue_.erase(it);
-                    ++counters_.framesDropped;
-                    server_.countDrop();
-                    break;
-                }
-            }
+        const auto isStream = [](const io::ChannelDriver::Outgoing& m) { return (m.tag & kStream) != 0; };
+        if (driver_.unsent(isStream) >= queueDepth_ && driver_.dropOldestUnsent(isStream)) {
+            ++counters_.framesDropped;
+            server_.countDrop();
         }
     } else {
         if (replyBytes_ + frame->size() > kMaxReplyBytes) {
             std::cerr << "sonarsimd: " << peer() << " leaves " << replyBytes_
                       << " bytes of replies unread; closing it\n";
-            return end();
+            return driver_.end();
         }
         replyBytes_ += frame->size();
     }
-    queue_.push_back(Out{std::move(frame), stream, sonarFrame});
-    if (!writing_) write();
+    driver_.send({std::move(frame), tag});
 }
 
-void Session::write() {
-    if (state_ == State::Ended) return;
-    if (queue_.empty()) {
-        writing_ = false;
-        return finishIfFlushed();
-    }
-    writing_ = true;
-    auto self = shared_from_this();
-    const auto& bytes = queue_.front().bytes;
-    channel_->asyncWrite(asio::buffer(*bytes), [this, self](const std::error_code& ec, std::size_t n) {
-        if (state_ == State::Ended) return;
-        if (ec && !channel_->isLine()) return end();
-        const Out done = queue_.front();
-        queue_.pop_front();
-        if (!done.stream) replyBytes_ -= done.bytes->size();
-        if (ec) {
-            // Nobody on the line to take it: what is queued is lost, the line stays.
-            queue_.clear();
-            replyBytes_ = 0;
-        } else {
-            counters_.bytesSent += n;
-            if (done.sonarFrame) ++counters_.framesSent;
-        }
-        write();
-    });
+void Session::written(const io::ChannelDriver::Outgoing& m, bool ok) {
+    if (!(m.tag & kStream)) replyBytes_ -= m.bytes->size();
+    if (!ok) return;
+    counters_.bytesSent += m.bytes->size();
+    if (m.tag & kSonarFrame) ++counters_.framesSent;
 }
 
-void Session::closeAfterFlush(std::chrono::seconds deadline) {
-    if (channel_->isLine() || state_ != State::Open) return;
-    state_ = State::Flushing;
-    auto self = shared_from_this();
-    deadline_.expires_after(deadline);
-    deadline_.async_wait([this, self](const std::error_code& e) {
-        if (!e) end();
-    });
-    finishIfFlushed();
-}
+void Session::closeAfterFlush(std::chrono::seconds deadline) { driver_.closeAfterFlush(deadline); }
 
 void Session::stop(std::chrono::seconds deadline) {
-    const auto unsent = queue_.begin() + (writing_ ? 1 : 0);
-    queue_.erase(std::remove_if(unsent, queue_.end(), [](const Out& o) { return o.stream; }), queue_.end());
+    driver_.dropUnsent([](const io::ChannelDriver::Outgoing& m) { return (m.tag & kStream) != 0; });
     closeAfterFlush(deadline);
-}
-
-void Session::finishIfFlushed() {
-    if (state_ != State::Flushing || writing_ || !queue_.empty() || pingsInFlight > 0 || configsInFlight > 0) return;
-    if (readDone_) return end();
-    // FIN, then read (and discard) until the peer closes too or the deadline.
-    state_ = State::Draining;
-    channel_->shutdownSend();
-}
-
-void Session::end() {
-    if (state_ == State::Ended) return;
-    state_ = State::Ended;
-    retry_.cancel();
-    deadline_.cancel();
-    channel_->close();
-    server_.remove(id_);
 }
 
 }  // namespace sonarsim::daemon

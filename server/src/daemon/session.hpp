@@ -3,14 +3,12 @@
 // io_context's thread.
 #pragma once
 
-#include <array>
 #include <chrono>
-#include <deque>
 #include <map>
 #include <memory>
 #include <string>
 
-#include "io/byte_channel.hpp"
+#include "io/channel_driver.hpp"
 #include "sonarsim_protocol/framing.hpp"
 
 namespace sonarsim::daemon {
@@ -38,8 +36,8 @@ public:
     void start();
 
     std::uint64_t id() const { return id_; }
-    std::string peer() const { return channel_->peer(); }
-    bool isLine() const { return channel_->isLine(); }
+    std::string peer() const { return driver_.channel().peer(); }
+    bool isLine() const { return driver_.isLine(); }
     const SessionCounters& counters() const { return counters_; }
 
     void send(const v1::Envelope& message);
@@ -66,33 +64,21 @@ public:
     std::chrono::steady_clock::time_point nextGuess{};
 
 private:
-    enum class State { Open, Flushing, Draining, Ended };
-    struct Out {
-        std::shared_ptr<const std::string> bytes;
-        bool stream;      // droppable
-        bool sonarFrame;  // counted in framesSent
-    };
-    void enqueue(std::shared_ptr<const std::string> bytes, bool stream, bool sonarFrame);
-    void read();
+    // What a queued message is (ChannelDriver::Outgoing::tag).
+    static constexpr std::uint8_t kStream = 1;      // a stream frame: droppable
+    static constexpr std::uint8_t kSonarFrame = 2;  // counted in framesSent
+    void enqueue(std::shared_ptr<const std::string> bytes, std::uint8_t tag);
     void onBytes(const char* data, std::size_t size);
-    void write();
-    void finishIfFlushed();
-    void end();
+    void written(const io::ChannelDriver::Outgoing& message, bool ok);
 
     std::uint64_t id_;
-    std::unique_ptr<io::ByteChannel> channel_;
     Server& server_;
     std::size_t queueDepth_;
     protocol::StreamDecoder streamDecoder_{protocol::kServerMaxPayload};
     protocol::SerialDecoder lineDecoder_{protocol::kServerMaxPayload};
-    std::array<char, 64 * 1024> readBuffer_{};
-    std::deque<Out> queue_;       // the front is being written while writing_
     std::size_t replyBytes_ = 0;  // queued bytes that may not be dropped
-    bool writing_ = false, readDone_ = false;
-    State state_ = State::Open;
     SessionCounters counters_;
-    asio::steady_timer retry_;     // a line's pause after a read error
-    asio::steady_timer deadline_;  // for closing
+    io::ChannelDriver driver_;
 };
 
 }  // namespace sonarsim::daemon
