@@ -76,12 +76,12 @@ TEST(MsisConfig, ValidationNamesTheFieldAsInYaml) {
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.apertureVertical = deg2rad(130); }),
               "aperture_deg: must be within (0, 120] degrees, got 130");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.bins = 0; }), "bins: must be within [1, 16384], got 0");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.minRange = -1; }), "min_range: must be a finite range >= 0 m, got -1");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxRange = 0.2; }),
-              "max_range: must be greater than min_range and at most 1000 m, got 0.2");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.minRange = -1; }), "min_range: must be within [0, 1000] m, got -1");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.maxRange = 0.2; }), "max_range: must be greater than min_range, got 0.2");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.soundSpeed = 340; }),
               "sound_speed: must be within [1300, 1800] m/s, got 340");
-    EXPECT_EQ(errorWith([](MsisConfig& c) { c.frequency = 10; }), "frequency: must be within [1e3, 1e7] Hz, got 10");
+    EXPECT_EQ(errorWith([](MsisConfig& c) { c.frequency = 10; }),
+              "frequency: must be within [1000, 10000000] Hz, got 10");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = 0; }), "step_deg: must be within (0, 90] degrees, got 0");
     EXPECT_EQ(errorWith([](MsisConfig& c) { c.step = deg2rad(100); }),
               "step_deg: must be within (0, 90] degrees, got 100");

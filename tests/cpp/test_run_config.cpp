@@ -31,7 +31,7 @@ TEST(RunConfig, EachInvalidSonarFieldIsNamed) {
              c.renderSize = sonar::RenderSize{0, 10};
          },
          "render_size:"},
-        {[](auto& c) { c.frequency = 0; }, "frequency: must be within [1e3, 1e7] Hz, got 0"},
+        {[](auto& c) { c.frequency = 0; }, "frequency: must be within [1000, 10000000] Hz, got 0"},
         {[](auto& c) { c.gainDb = NAN; }, "gain_db: must be within [-200, 200] dB"},
         {[](auto& c) { c.maxPingRate = 0; }, "max_ping_rate: must be within [0.001, 1000] Hz, got 0"},
         {[](auto& c) { c.dbMax = c.dbMin; }, "db_max: must be finite and above db_min"},
@@ -319,7 +319,7 @@ sonars:
     EXPECT_DOUBLE_EQ(plain.beamWidth(), plain.beamSpacing());  // no width of its own: its spacing
     EXPECT_NO_THROW(daemon::validate(c));
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{fov_deg: 10, beam_width_deg: 11}]\n"),
-              "sonars[0].beam_width_deg: must be within [0.01, 90] degrees and at most fov_deg, got 11");
+              "sonars[0].beam_width_deg: must be at most fov_deg, got 11");
 }
 
 TEST(RunConfig, ResourcePathIsOneFolderOrAList) {

@@ -72,19 +72,17 @@ TEST(SssConfig, ValidationNamesTheFieldAsInYaml) {
     EXPECT_EQ(errorWith([](SssConfig& c) { c.verticalBeamwidth = deg2rad(121); }),
               "vertical_beamwidth_deg: must be within (0, 120] degrees, got 121");
     EXPECT_EQ(errorWith([](SssConfig& c) { c.tilt = deg2rad(-1); }),
-              "tilt_deg: must be within [0, 90] degrees below the horizontal, got -1");
+              "tilt_deg: must be within [0, 90] degrees, got -1");
     EXPECT_EQ(errorWith([](SssConfig& c) { c.tilt = deg2rad(90.5); }),
-              "tilt_deg: must be within [0, 90] degrees below the horizontal, got 90.5");
-    EXPECT_EQ(errorWith([](SssConfig& c) { c.tilt = NAN; }),
-              "tilt_deg: must be within [0, 90] degrees below the horizontal, got nan");
+              "tilt_deg: must be within [0, 90] degrees, got 90.5");
+    EXPECT_EQ(errorWith([](SssConfig& c) { c.tilt = NAN; }), "tilt_deg: must be within [0, 90] degrees, got nan");
     // The fields an SSS shares with an FLS are checked as an FLS's, under the same names.
     EXPECT_EQ(errorWith([](SssConfig& c) { c.bins = 0; }), "bins: must be within [1, 16384], got 0");
-    EXPECT_EQ(errorWith([](SssConfig& c) { c.maxRange = c.minRange; }),
-              "max_range: must be greater than min_range and at most 1000 m, got 0");
-    EXPECT_EQ(errorWith([](SssConfig& c) { c.minRange = -1; }), "min_range: must be a finite range >= 0 m, got -1");
+    EXPECT_EQ(errorWith([](SssConfig& c) { c.maxRange = c.minRange; }), "max_range: must be within (0, 1000] m, got 0");
+    EXPECT_EQ(errorWith([](SssConfig& c) { c.minRange = -1; }), "min_range: must be within [0, 1000] m, got -1");
     EXPECT_EQ(errorWith([](SssConfig& c) { c.soundSpeed = 1000; }),
               "sound_speed: must be within [1300, 1800] m/s, got 1000");
-    EXPECT_EQ(errorWith([](SssConfig& c) { c.frequency = 0; }), "frequency: must be within [1e3, 1e7] Hz, got 0");
+    EXPECT_EQ(errorWith([](SssConfig& c) { c.frequency = 0; }), "frequency: must be within [1000, 10000000] Hz, got 0");
     EXPECT_EQ(errorWith([](SssConfig& c) { c.maxPingRate = 0; }),
               "max_ping_rate: must be within [0.001, 1000] Hz, got 0");
     // The limits themselves are valid: a beam straight down, the widest fan.

@@ -17,6 +17,7 @@ exit status 1; bad arguments exit 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import signal
@@ -98,14 +99,41 @@ def _connect(args: argparse.Namespace) -> Client:
             raise CliError(f"cannot connect to {url}: {e.strerror or e}") from None
 
 
-def _terminate_as_interrupt() -> None:
-    """SIGTERM ends the command like Ctrl-C does (files are closed properly)."""
+class _Interrupts:
+    """SIGTERM ends the command like Ctrl-C does (files are closed properly). Inside
+    ``deferred()`` both wait until the block is done, so that a frame written is a frame
+    counted: the recorder's summary then matches its file."""
 
-    def handler(signum, frame):
-        raise KeyboardInterrupt
+    def __init__(self):
+        self._deferring = False
+        self._pending = False
 
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, handler)
+    def _handler(self, signum, frame):
+        if self._deferring:
+            self._pending = True
+        else:
+            raise KeyboardInterrupt
+
+    def install(self) -> "_Interrupts":
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGTERM, self._handler)
+            signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    @contextlib.contextmanager
+    def deferred(self):
+        self._deferring = True
+        try:
+            yield
+        finally:
+            self._deferring = False
+            if self._pending:
+                self._pending = False
+                raise KeyboardInterrupt
+
+
+def _terminate_as_interrupt() -> _Interrupts:
+    return _Interrupts().install()
 
 
 def _config_of(info: pb.ServerInfo, sonar: str) -> pb.SonarConfig | None:
@@ -272,7 +300,7 @@ def _view(args) -> int:
 def _record(args) -> int:
     from sonarsim.recording import Recorder
 
-    _terminate_as_interrupt()
+    interrupts = _terminate_as_interrupt()
     client = _connect(args)
     try:
         with Recorder(args.file, client.info) as rec:
@@ -296,7 +324,8 @@ def _record(args) -> int:
                         if at_deadline:
                             break  # --duration is up, whether frames came or not
                         raise
-                    rec.write(m)
+                    with interrupts.deferred():
+                        rec.write(m)
                     if args.frames and rec.frames >= args.frames:
                         break
             except KeyboardInterrupt:

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sonar/field_table.hpp"
 #include "sonar/fls_config.hpp"
 
 namespace sonarsim::daemon {
@@ -11,13 +12,12 @@ void HeadKind::readKey(HeadOptions&, const std::string& key, const YAML::Node&, 
 }
 
 const HeadKind& headKind(const std::string& type, const std::string& field) {
-    std::string types;
-    const auto& kinds = headKinds();
-    for (std::size_t i = 0; i < kinds.size(); ++i) {
-        if (type == kinds[i]->type()) return *kinds[i];
-        types += std::string(i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + kinds[i]->type();
+    std::vector<std::string> types;
+    for (const HeadKind* kind : headKinds()) {
+        if (type == kind->type()) return *kind;
+        types.push_back(kind->type());
     }
-    throw sonar::ConfigError(field + ": expected " + types + ", got '" + type + "'");
+    throw sonar::ConfigError(field + ": expected " + sonar::oneOf(types) + ", got '" + type + "'");
 }
 
 HeadTiming headTiming(const HeadSpec& spec, bool paced) {

@@ -91,7 +91,7 @@ v1::SonarType typeOf(const sonar::SonarSpec& spec) {
     return v1::SonarType(v->number());
 }
 
-// The SonarConfig field of a table row; every row that names one names a real one (test_native_codec).
+// The SonarConfig field of a table row; every row that names one names a real one (test_field_table).
 const pb::FieldDescriptor& wireField(const sonar::Field& f) {
     const pb::FieldDescriptor* d = v1::SonarConfig::descriptor()->FindFieldByName(f.proto);
     if (!d) throw std::logic_error("field table: SonarConfig has no field " + f.proto);
@@ -127,7 +127,7 @@ sonar::FieldValue readField(const v1::SonarConfig& m, const pb::FieldDescriptor&
         case pb::FieldDescriptor::CPPTYPE_DOUBLE:
             return r.GetDouble(m, &d) / f.perUnit;
         case pb::FieldDescriptor::CPPTYPE_UINT32: {
-            // Counts beyond int would wrap; they are refused by the row's limits.
+            // Counts beyond int would wrap: refused here, in the words of the row's limits.
             const std::uint32_t v = r.GetUInt32(m, &d);
             if (v > std::uint32_t(std::numeric_limits<int>::max()))
                 invalid(d.name() + ": must be within " + (f.limits ? f.limits->text() : "[0, 2^31)") + ", got " +
@@ -142,10 +142,7 @@ sonar::FieldValue readField(const v1::SonarConfig& m, const pb::FieldDescriptor&
                 const auto* e = enumValueNamed(*d.enum_type(), choice);
                 if (e && e->number() == number) return choice;
             }
-            std::string names;
-            for (std::size_t i = 0; i < f.choices.size(); ++i)
-                names += (i == 0 ? "" : i + 1 == f.choices.size() ? " or " : ", ") + f.choices[i];
-            invalid(d.name() + ": " + std::to_string(number) + " is not " + names);
+            invalid(d.name() + ": " + std::to_string(number) + " is not " + sonar::oneOf(f.choices));
         }
         default:
             throw std::logic_error("field table: " + d.name() + " is of a type the codec does not map");
@@ -153,7 +150,7 @@ sonar::FieldValue readField(const v1::SonarConfig& m, const pb::FieldDescriptor&
 }
 
 // The fields of SonarConfig that every kind has, outside the table.
-bool everyKinds(const pb::FieldDescriptor& d) {
+bool everyKindHas(const pb::FieldDescriptor& d) {
     return d.name() == "name" || d.name() == "type" || d.name() == "mount" || d.name() == "acoustics";
 }
 
@@ -267,7 +264,7 @@ sonar::SonarSpec applyConfig(const sonar::SonarSpec& current, const v1::SonarCon
     std::vector<const pb::FieldDescriptor*> given;
     u.GetReflection()->ListFields(u, &given);
     for (const auto* d : given) {
-        if (everyKinds(*d)) continue;
+        if (everyKindHas(*d)) continue;
         const sonar::Field* f = rowOf(*current.kind, *d);
         if (!f) invalid(d->name() + ": not a field of an " + current.kind->type() + " sonar");
         try {

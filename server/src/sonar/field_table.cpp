@@ -32,6 +32,13 @@ std::string flagOf(const std::string& key) {
     return f;
 }
 
+std::string oneOf(const std::vector<std::string>& names) {
+    std::string text;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    return text;
+}
+
 namespace detail {
 void notWhole(const std::string& key, double value) {
     throw ConfigError(key + ": expected a whole number, got " + number(value));
@@ -64,12 +71,8 @@ Field choiceField(std::string key, std::string proto, std::vector<std::string> c
     f.get = [get](const SonarSpec& s) { return std::optional<FieldValue>(get(s)); };
     f.set = [set, k = f.key, names = f.choices](SonarSpec& s, const FieldValue& v) {
         const auto& name = std::get<std::string>(v);
-        if (std::find(names.begin(), names.end(), name) == names.end()) {
-            std::string expected;
-            for (std::size_t i = 0; i < names.size(); ++i)
-                expected += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-            throw ConfigError(k + ": expected " + expected + ", got '" + name + "'");
-        }
+        if (std::find(names.begin(), names.end(), name) == names.end())
+            throw ConfigError(k + ": expected " + oneOf(names) + ", got '" + name + "'");
         set(s, name);
     };
     return f;

@@ -49,6 +49,9 @@ struct Field {
 // The command-line flag of a key: --KEY, its underscores dashes.
 std::string flagOf(const std::string& key);
 
+// "a, b or c": the names an error expects.
+std::string oneOf(const std::vector<std::string>& names);
+
 using FieldTable = std::vector<Field>;
 
 // Rows of a member that `ref(spec)` reaches: double, int, std::uint64_t,

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "acoustics/beam_pattern.hpp"
+#include "sonar/fls/fls_kind.hpp"
 
 namespace sonarsim::sonar {
 
@@ -37,30 +38,16 @@ bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
 }
 
 void validate(const FlsConfig& c) {
-    if (!(c.fovHorizontal >= FlsLimits::kMinFov && c.fovHorizontal <= FlsLimits::kMaxFov))
-        failField("fov_deg", "must be within [0.1, 360] degrees", rad2deg(c.fovHorizontal));
-    if (!(c.apertureVertical > 0.0 && c.apertureVertical <= FlsLimits::kMaxAperture))
-        failField("aperture_deg", "must be within (0, 120] degrees", rad2deg(c.apertureVertical));
-    if (c.beams < 1 || c.beams > FlsLimits::kMaxBeams)
-        failField("beams", "must be within [1, " + std::to_string(FlsLimits::kMaxBeams) + "]", c.beams);
-    if (c.receiveBeamWidth &&
-        !(*c.receiveBeamWidth >= FlsLimits::kMinBeamWidth && *c.receiveBeamWidth <= c.fovHorizontal &&
-          *c.receiveBeamWidth <= FlsLimits::kMaxBeamWidth))
-        failField("beam_width_deg", "must be within [0.01, 90] degrees and at most fov_deg",
-                  rad2deg(*c.receiveBeamWidth));
-    if (c.bins < 1 || c.bins > FlsLimits::kMaxBins)
-        failField("bins", "must be within [1, " + std::to_string(FlsLimits::kMaxBins) + "]", c.bins);
-    if (!(c.minRange >= 0.0 && std::isfinite(c.minRange)))
-        failField("min_range", "must be a finite range >= 0 m", c.minRange);
-    if (!(c.maxRange > c.minRange && c.maxRange <= FlsLimits::kMaxRange))
-        failField("max_range", "must be greater than min_range and at most 1000 m", c.maxRange);
-    if (!(c.soundSpeed >= acoustics::kMinSoundSpeed && c.soundSpeed <= acoustics::kMaxSoundSpeed))
-        failField("sound_speed", "must be within [1300, 1800] m/s", c.soundSpeed);
-    if (!(c.frequency >= FlsLimits::kMinFrequency && c.frequency <= FlsLimits::kMaxFrequency))
-        failField("frequency", "must be within [1e3, 1e7] Hz", c.frequency);
-    if (!(std::abs(c.gainDb) <= FlsLimits::kMaxGainDb)) failField("gain_db", "must be within [-200, 200] dB", c.gainDb);
-    if (!(c.maxPingRate >= FlsLimits::kMinPingRate && c.maxPingRate <= FlsLimits::kMaxPingRate))
-        failField("max_ping_rate", "must be within [0.001, 1000] Hz", c.maxPingRate);
+    SonarSpec fls;
+    fls.fls = c;
+    checkLimits(flsKind().fields(), fls);
+    checkBeam(c);
+}
+
+void checkBeam(const FlsConfig& c) {
+    if (c.receiveBeamWidth && !(*c.receiveBeamWidth <= c.fovHorizontal))
+        failField("beam_width_deg", "must be at most fov_deg", rad2deg(*c.receiveBeamWidth));
+    if (!(c.maxRange > c.minRange)) failField("max_range", "must be greater than min_range", c.maxRange);
     if (!std::isfinite(c.dbMin)) failField("db_min", "must be finite", c.dbMin);
     if (!(c.dbMax > c.dbMin && std::isfinite(c.dbMax))) failField("db_max", "must be finite and above db_min", c.dbMax);
     try {

@@ -94,9 +94,14 @@ struct FlsConfig {
 // be built for. Other fields (frequency, gain, output) can change in place.
 bool sameGeometry(const FlsConfig& a, const FlsConfig& b);
 
-// Throws ConfigError("<field>: ...") for the first invalid field; fields
-// are named as in the YAML config.
+// Throws ConfigError("<field>: ...") for the first invalid field, as an
+// FLS's config names it: each field's limits (the FLS kind's field table,
+// sonar/fls/fls_kind.cpp), then checkBeam.
 void validate(const FlsConfig& config);
+// What spans fields of a beam, whatever kind it belongs to: a receive beam
+// no wider than the fan, max_range above min_range, the dB window, the
+// acoustic terms, enough views for the fan, the render size.
+void checkBeam(const FlsConfig& config);
 
 // "f32", "u16", "u8", "f32_db"; throws ConfigError naming `field` otherwise.
 SampleType parseSampleType(const std::string& text, const std::string& field);

@@ -10,13 +10,12 @@ namespace sonarsim::sonar {
 const SonarKind& defaultSonarKind() { return *sonarKinds().front(); }
 
 const SonarKind& sonarKind(const std::string& type, const std::string& field) {
-    std::string names;
-    const auto& kinds = sonarKinds();
-    for (std::size_t i = 0; i < kinds.size(); ++i) {
-        if (kinds[i]->type() == type) return *kinds[i];
-        names += (i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + kinds[i]->type();
+    std::vector<std::string> names;
+    for (const SonarKind* kind : sonarKinds()) {
+        if (kind->type() == type) return *kind;
+        names.push_back(kind->type());
     }
-    throw ConfigError(field + ": expected " + names + ", got '" + type + "'");
+    throw ConfigError(field + ": expected " + oneOf(names) + ", got '" + type + "'");
 }
 
 std::unique_ptr<SonarModel> makeSonarModel(const SonarSpec& spec, const RenderResources& resources) {
@@ -26,7 +25,7 @@ std::unique_ptr<SonarModel> makeSonarModel(const SonarSpec& spec, const RenderRe
 void validate(const SonarSpec& spec) {
     checkLimits(spec.kind->fields(), spec);
     spec.kind->check(spec);
-    validate(spec.fls);
+    checkBeam(spec.fls);
 }
 
 std::string fieldTableMarkdown() {

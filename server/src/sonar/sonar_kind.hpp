@@ -49,8 +49,9 @@ const std::vector<const SonarKind*>& sonarKinds();
 // The kind named `type`; throws ConfigError("<field>: expected fls, msis, …") otherwise.
 const SonarKind& sonarKind(const std::string& type, const std::string& field);
 
-// `spec` checked: each field's limits, then its kind's own checks, then the
-// beam as the renderer will see it. Throws ConfigError("KEY: ...").
+// `spec` checked: each field's limits (its kind's table), then its kind's
+// own checks, then what spans the beam's fields (checkBeam). Throws
+// ConfigError("KEY: ...").
 void validate(const SonarSpec& spec);
 
 // Every kind's keys as a Markdown table (key, kinds, unit, limits,

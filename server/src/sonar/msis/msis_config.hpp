@@ -55,10 +55,9 @@ struct MsisConfig {
     double echoTime() const { return 2.0 * maxRange / soundSpeed; }
 };
 
-// Throws ConfigError("<field>: ...") for the first invalid field; fields
-// are named as a YAML config would name them: beam_width_deg, aperture_deg,
-// bins, min_range, max_range, sound_speed, frequency, step_deg,
-// sector_start_deg, sector_stop_deg, motor_step_time, max_ping_rate.
+// Throws ConfigError("<field>: ...") for the first invalid field, as an
+// MSIS's config names it: the MSIS kind's field table and checks
+// (sonar/msis/msis_kind.cpp).
 void validate(const MsisConfig& config);
 
 // The one-beam FlsConfig that renders one ping of this head: fov = the

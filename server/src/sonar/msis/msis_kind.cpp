@@ -62,7 +62,12 @@ public:
         return table;
     }
 
-    void check(const SonarSpec& spec) const override { validate(msisConfig(spec)); }
+    void check(const SonarSpec& spec) const override {
+        const MsisConfig& m = spec.options.as<MsisConfig>();
+        if (!(m.sectorStop > m.sectorStart && m.sectorStop <= m.sectorStart + 2.0 * kPi))
+            failField("sector_stop_deg", "must be within (sector_start_deg, sector_start_deg + 360] degrees",
+                      rad2deg(m.sectorStop));
+    }
     std::vector<Preset> presets() const override { return msisPresets(); }
     double pingRate(const SonarSpec& spec) const override { return 1.0 / pingInterval(msisConfig(spec), 1); }
 

@@ -4,19 +4,11 @@
 
 #include "sonar/msis/scan_schedule.hpp"
 #include "sonar/one_beam_fls.hpp"
+#include "sonar/sss/sss_kind.hpp"
 
 namespace sonarsim::sonar {
 
-void validate(const SssConfig& c) {
-    if (!(c.horizontalBeamwidth >= SssLimits::kMinBeamWidth && c.horizontalBeamwidth <= SssLimits::kMaxBeamWidth))
-        failField("horizontal_beamwidth_deg", "must be within [0.1, 90] degrees", rad2deg(c.horizontalBeamwidth));
-    if (!(c.verticalBeamwidth > 0.0 && c.verticalBeamwidth <= FlsLimits::kMaxAperture))
-        failField("vertical_beamwidth_deg", "must be within (0, 120] degrees", rad2deg(c.verticalBeamwidth));
-    if (!(c.tilt >= 0.0 && c.tilt <= SssLimits::kMaxTilt))
-        failField("tilt_deg", "must be within [0, 90] degrees below the horizontal", rad2deg(c.tilt));
-    // Bins, ranges, sound speed, frequency and ping rate: as an FLS's.
-    validate(channelConfig(c));
-}
+void validate(const SssConfig& c) { validate(sssSpec(c)); }
 
 double channelAzimuth(SssChannel channel) { return channel == SssChannel::Port ? -kPi / 2.0 : kPi / 2.0; }
 

@@ -54,10 +54,8 @@ struct SssConfig {
     double binLength() const { return (maxRange - minRange) / bins; }
 };
 
-// Throws ConfigError("<field>: ...") for the first invalid field; fields
-// are named as a YAML config names them: horizontal_beamwidth_deg,
-// vertical_beamwidth_deg, tilt_deg, bins, min_range, max_range,
-// sound_speed, frequency, max_ping_rate.
+// Throws ConfigError("<field>: ...") for the first invalid field, as an
+// SSS's config names it: the SSS kind's field table (sonar/sss/sss_kind.cpp).
 void validate(const SssConfig& config);
 
 // Beam order in frames.

@@ -42,7 +42,8 @@ public:
         return table;
     }
 
-    void check(const SonarSpec& spec) const override { validate(sssConfig(spec)); }
+    // Its fields' limits are all there is to it.
+    void check(const SonarSpec&) const override {}
     // None yet: no side-scan head's numbers are at hand with their sources.
     std::vector<Preset> presets() const override { return {}; }
 
