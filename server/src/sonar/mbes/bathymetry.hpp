@@ -1,5 +1,5 @@
 // The soundings of a multibeam echo sounder's ping: per beam, where the
-// bottom is and how far to trust it. Pure.
+// bottom is and how far to trust it (docs/mbes.md). Pure.
 //
 // A beam's bottom echo is found as the first return (sonar/bottom_detector.hpp):
 // the first bin at half the beam's peak, 10 dB or more above its median.
