@@ -11,7 +11,11 @@
 #               DEMO=demo_sss for a side-scan pass along it,
 #               DEMO=demo_mbes for a multibeam survey over it
 #   make test   build, check the formatting, then run every C++ (ctest) and
-#               Python (pytest) test
+#               Python (pytest) test: the unit tests, then the integration tests
+#   make unit   build, then only the unit tests (beside the code they test:
+#               no renderer, no socket, no child process; seconds)
+#   make integration  build, then only tests/integration/ (the renderer, the
+#               daemon, sockets, ptys and real client libraries; minutes)
 #   make format apply clang-format (.clang-format) and ruff (ruff.toml) to
 #               every tracked C++ and Python source; make format-check
 #               fails on any file they would change
@@ -37,7 +41,7 @@ OUT     ?= out
 JOBS    ?= $(shell nproc)
 PREFIX  ?= /usr/local
 
-.PHONY: all deps apt-deps build install run test format format-check bench bench-compare report reliability fuzz clean
+.PHONY: all deps apt-deps build install run test unit integration format format-check bench bench-compare report reliability fuzz clean
 
 all: build
 
@@ -102,9 +106,19 @@ format-check: deps
 	@$(VENV)/bin/ruff check -q $(PY_SOURCES)
 	@$(VENV)/bin/ruff format --check -q $(PY_SOURCES)
 
-test: build format-check
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-	SONARSIM_BUILD_DIR=$(abspath $(BUILD)) $(VENV)/bin/python -m pytest tests/python
+# The suites' folders are ctest's labels (CMakeLists.txt) and pytest.ini's testpaths.
+PYTEST = SONARSIM_BUILD_DIR=$(abspath $(BUILD)) $(VENV)/bin/python -m pytest
+
+# The unit tests first: they fail in seconds where the integration tests take minutes.
+test: build format-check unit integration
+
+unit: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
+	$(PYTEST) --ignore=tests/integration/python
+
+integration: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L integration
+	$(PYTEST) tests/integration/python
 
 bench: build
 	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench

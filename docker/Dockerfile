@@ -5,7 +5,7 @@
 #   docker run --rm -p 127.0.0.1:4750:4750 sonarsim
 # The build runs the scripts `make` runs (docker/apt-deps.sh, `make
 # install`), so CI's `make test` proves them without a Docker engine;
-# tests/python/test_docker_files.py checks every path this file names.
+# tests/integration/python/test_docker_files.py checks every path this file names.
 
 FROM debian:bookworm-slim AS build
 WORKDIR /src

@@ -23,6 +23,11 @@ file(GLOB SONARSIM_HEAD_SOURCES CONFIGURE_DEPENDS src/heads/*/*.cpp)
 file(GLOB SONARSIM_SONAR_KIND_SOURCES CONFIGURE_DEPENDS src/sonar/*/*.cpp)
 # Every kind of head the daemon serves, and their one registration (head_kinds.cpp).
 file(GLOB SONARSIM_HEAD_KIND_SOURCES CONFIGURE_DEPENDS src/daemon/head_kinds/*.cpp)
+# Unit tests sit beside what they test (foo_test.cpp by foo.cpp); the top
+# CMakeLists builds them into sonarsim_unit_tests.
+list(FILTER SONARSIM_HEAD_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+list(FILTER SONARSIM_SONAR_KIND_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+list(FILTER SONARSIM_HEAD_KIND_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 
 # Everything but the GL context. It calls GL functions, but links no GL
 # library: each executable brings its own (libOpenGL for EGL, or libOSMesa,
@@ -94,10 +99,13 @@ target_link_libraries(sonarsim_core PUBLIC
   sonarsim_protocol)
 target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
 
-add_library(sonarsim_egl STATIC src/gl/egl_context.cpp)
+# The context libraries are object files, not archives: the core calls
+# gl::createContext (the render thread), so an executable must hold the
+# context's object whether or not its own code names it.
+add_library(sonarsim_egl OBJECT src/gl/egl_context.cpp)
 target_link_libraries(sonarsim_egl PUBLIC sonarsim_core OpenGL::EGL OpenGL::OpenGL)
 
-add_library(sonarsim_osmesa STATIC src/gl/osmesa_context.cpp)
+add_library(sonarsim_osmesa OBJECT src/gl/osmesa_context.cpp)
 target_link_libraries(sonarsim_osmesa PUBLIC PkgConfig::OSMESA sonarsim_core)
 
 add_executable(sonarsimd src/daemon/main.cpp)

@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tests" / "python"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 import oculus_wire  # noqa: E402  (the wire as the protocol reference gives it, apart from the daemon's codec)
 from bench_common import cpu_model, free_port, running_daemon  # noqa: E402
 

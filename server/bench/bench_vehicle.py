@@ -28,7 +28,7 @@ from pathlib import Path
 from brping import Ping360, definitions
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tests" / "python"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 sys.path.insert(0, str(ROOT / "clients" / "python"))
 import oculus_wire  # noqa: E402  (the wire as the protocol reference gives it, apart from the daemon's codec)
 from bench_common import cpu_model, free_port  # noqa: E402

@@ -1,7 +1,7 @@
 """The Python client's fuzz targets: what each does with its bytes, and what counts as a bug.
 
 Each atheris script (fuzz_py_<name>.py, target py_<name>) calls the function <name>;
-tests/python/test_fuzz_regressions.py replays the seed corpora and every
+tests/fuzz/test_regressions.py replays the seed corpora and every
 crash found through the same functions, without atheris. A decoder's
 documented refusal (wire.ProtocolError, ValueError) is caught here: bad
 input must get exactly that. Any other exception escaping, or a broken

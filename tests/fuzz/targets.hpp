@@ -1,6 +1,6 @@
 // The fuzz targets: what each does with its bytes, and what counts as a
 // bug. Each libFuzzer binary (fuzz_<name>.cpp) calls one of these;
-// tests/cpp/test_fuzz_regressions.cpp replays the seed corpora and every
+// tests/fuzz/regressions_test.cpp replays the seed corpora and every
 // crash found through the same functions, built by g++ without libFuzzer.
 //
 // A decoder's documented refusal (ProtocolError, LayoutError, ConfigError,

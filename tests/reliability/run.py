@@ -88,7 +88,7 @@ def markdown(m: dict, r: dict, fuzz: list[dict], seconds: float) -> str:
         f"{m['cores']} cores, GL renderer {m['gl_renderer']}; load averages (1, 5, 15 min) {m['load_before']} "
         f"before and {m['load_after']} after. The daemon is build/sonarsimd on the demo "
         "scene; every figure is measured in this run. `make test` runs the same scenarios small "
-        "(tests/python/test_reliability.py) and asserts on them.",
+        "(tests/integration/python/test_reliability.py) and asserts on them.",
         "",
     ]
 

@@ -1,6 +1,6 @@
 """Load and fault scenarios against the real daemon, each returning its figures.
 
-tests/python/test_reliability.py runs them small and asserts on what they return;
+tests/integration/python/test_reliability.py runs them small and asserts on what they return;
 tests/reliability/run.py runs them full size and writes reports/reliability.md. Each
 scenario starts its own sonarsimd (the executable given) and stops it.
 """
@@ -28,8 +28,8 @@ from sonarsim import sonarsim_pb2 as pb
 from sonarsim import wire
 from sonarsim.recording import TruncatedRecordingWarning, iter_recording
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
-import oculus_wire  # noqa: E402  (tests/python: the Oculus wire, read independently of the daemon)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
+import oculus_wire  # noqa: E402  (tests/support: the Oculus wire, read independently of the daemon)
 
 CLI = Path(sys.executable).parent / "sonarsim"
 DEMO_WORLD = Path(__file__).resolve().parents[2] / "scenes" / "demo_fls" / "world.sdf"

@@ -8,7 +8,7 @@
 // Plain double arithmetic: the same inputs give the same bits on every x86-64
 // machine, whatever its libm, as the frames' determinism needs (no FMA
 // contraction: the build targets the x86-64 baseline, which has none). The
-// error bound is tested against libm in tests/cpp/test_acoustics.cpp.
+// error bound is tested against libm in server/src/acoustics/acoustics_test.cpp.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The Ping1D's own Ping protocol messages (ids 1000-1999), over the common
 // framing of heads/ping. Layouts: heads/ping/messages.json (checked by
-// tests/cpp/test_ping_table.cpp), from ping-protocol src/definitions/ping1d.json;
+// server/src/heads/ping/ping_table_test.cpp), from ping-protocol src/definitions/ping1d.json;
 // docs/wire-formats.md §1.5. Every field little-endian, units as on the wire.
 #pragma once
 

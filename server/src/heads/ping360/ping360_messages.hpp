@@ -1,6 +1,6 @@
 // The Ping360's own Ping protocol messages (ids 2000-2999), over the
 // common framing of heads/ping. Layouts: heads/ping/messages.json (checked
-// by tests/cpp/test_ping_table.cpp); docs/wire-formats.md §1.3.
+// by server/src/heads/ping/ping_table_test.cpp); docs/wire-formats.md §1.3.
 #pragma once
 
 #include <cstddef>
