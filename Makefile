@@ -16,6 +16,11 @@
 #               no renderer, no socket, no child process; seconds)
 #   make integration  build, then only tests/integration/ (the renderer, the
 #               daemon, sockets, ptys and real client libraries; minutes)
+#   make docker-test  build, then the image on a real Docker engine
+#               (tests/integration/docker/): installs docker.io,
+#               docker-compose and debootstrap if missing, starts an engine
+#               if none answers (and stops it after), makes the base image
+#               by debootstrap if absent; CI runs it after make test
 #   make format apply clang-format (.clang-format) and ruff (ruff.toml) to
 #               every tracked C++ and Python source; make format-check
 #               fails on any file they would change
@@ -41,7 +46,7 @@ OUT     ?= out
 JOBS    ?= $(shell nproc)
 PREFIX  ?= /usr/local
 
-.PHONY: all deps apt-deps build install run test unit integration format format-check bench bench-compare report reliability fuzz clean
+.PHONY: all deps apt-deps build install run test unit integration docker-test format format-check bench bench-compare report reliability fuzz clean
 
 all: build
 
@@ -59,7 +64,7 @@ ORACLES := $(VENV)/oracles
 $(VENV)/.installed: clients/python/pyproject.toml clients/can/pyproject.toml | apt-deps
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
-	$(VENV)/bin/pip install -q -e 'clients/python[test]' -e 'clients/can[test]'
+	$(VENV)/bin/pip install -q -e 'clients/python[test,view]' -e 'clients/can[test]'
 	$(VENV)/bin/pip install -q ruff==0.8.4
 	$(VENV)/bin/pip install -q --no-deps --target $(ORACLES)/brping-0.1.5 bluerobotics-ping==0.1.5
 	$(VENV)/bin/pip install -q --no-deps --target $(ORACLES)/oculus oculus-python==0.0.2a1
@@ -75,7 +80,7 @@ build: deps $(BUILD)/build.ninja
 
 # The daemon alone (no tests, no Python): what the Docker image builds.
 install: $(BUILD)/build.ninja
-	cmake --build $(BUILD) -j $(JOBS) --target sonarsimd sonarsimd-osmesa
+	cmake --build $(BUILD) -j $(JOBS) --target sonarsimd sonarsimd-osmesa sonarsim-health
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
 PORT    ?= 4750
@@ -119,6 +124,10 @@ unit: build
 integration: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L integration
 	$(PYTEST) tests/integration/python
+
+docker-test: build
+	@docker/apt-deps.sh docker/docker-test-packages.txt
+	$(PYTEST) tests/integration/docker
 
 bench: build
 	$(BUILD)/sonarsim-bench --frames 200 --out reports/bench

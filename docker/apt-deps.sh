@@ -1,8 +1,8 @@
 #!/bin/sh
 # Installs the Debian packages of the given lists that are not installed yet.
 # `make` runs it with docker/debian-packages.txt; the Dockerfile's build
-# stage runs it the same way, and its runtime stage with
-# docker/debian-runtime-packages.txt. A list holds one package a line;
+# stage runs it the same way, and its client stage with
+# docker/debian-client-packages.txt. A list holds one package a line;
 # '#' starts a comment.
 set -eu
 

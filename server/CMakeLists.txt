@@ -6,12 +6,14 @@ find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(sdformat12 REQUIRED)
 # Debian ships OpenCV's CMake config only in the heavy libopencv-dev
-# metapackage (VTK, Qt, ...); the three module packages suffice.
+# metapackage (VTK, Qt, ...); the two module packages suffice. PNG files
+# are libpng's (output/png_writer.cpp), not imgcodecs', which links GDAL.
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-foreach(module core imgproc imgcodecs)
+foreach(module core imgproc)
   find_library(OpenCV_${module}_LIBRARY opencv_${module} REQUIRED)
   list(APPEND OpenCV_LIBS ${OpenCV_${module}_LIBRARY})
 endforeach()
+find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -70,6 +72,7 @@ add_library(sonarsim_core STATIC
   src/acoustics/material.cpp
   src/output/npy_writer.cpp
   src/output/scene_export.cpp
+  src/output/png_writer.cpp
   src/output/fan_image.cpp
   src/daemon/install_paths.cpp
   src/daemon/run_config.cpp
@@ -95,7 +98,7 @@ target_compile_definitions(sonarsim_core PUBLIC
   SONARSIM_SOURCE_DIR="${SONARSIM_ROOT}" SONARSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sonarsim_core PUBLIC
   ${OPENSCENEGRAPH_LIBRARIES} ${OPENTHREADS_LIBRARIES}
-  sdformat12::sdformat12 ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
+  sdformat12::sdformat12 ${OpenCV_LIBS} PNG::PNG yaml-cpp nlohmann_json::nlohmann_json Threads::Threads
   sonarsim_protocol)
 target_link_libraries(sonarsim_core PUBLIC CLI11::CLI11)
 

@@ -8,3 +8,8 @@ target_link_libraries(sonarsim_client PUBLIC sonarsim_protocol Threads::Threads)
 
 add_executable(sonarsim-client-example examples/ping_and_stream.cpp)
 target_link_libraries(sonarsim-client-example PRIVATE sonarsim_client)
+
+# The Docker image's HEALTHCHECK: installed with the daemon (make install).
+add_executable(sonarsim-health tools/sonarsim_health.cpp)
+target_link_libraries(sonarsim-health PRIVATE sonarsim_client)
+install(TARGETS sonarsim-health RUNTIME DESTINATION bin)

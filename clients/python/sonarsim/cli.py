@@ -180,7 +180,12 @@ def _driven(client: Client, sonar: str, config: pb.SonarConfig, speed: float) ->
 
 
 def _view(args) -> int:
-    import cv2
+    try:
+        import cv2
+    except ImportError:
+        raise CliError(
+            "sonarsim view needs OpenCV, an optional part of the client: pip install 'sonarsim[view]'"
+        ) from None
 
     from sonarsim.fan import fan_image
     from sonarsim.scan import Scan

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "output/png_writer.hpp"
 
 namespace sonarsim::output {
 
@@ -60,7 +61,7 @@ void writeFanImage(const sonar::SonarFrame& f, const std::filesystem::path& file
     fan.setTo(0, outside);
     fan.convertTo(fan8, CV_8U);
     cv::applyColorMap(fan8, colour, cv::COLORMAP_INFERNO);
-    if (!cv::imwrite(file.string(), colour)) throw std::runtime_error("cannot write " + file.string());
+    writePng(file, colour);
 }
 
 }  // namespace sonarsim::output

@@ -1,12 +1,13 @@
-"""The Docker image and compose file, checked without a Docker engine.
+"""The Docker image and compose files, checked without a Docker engine (`make docker-test`,
+tests/integration/docker/, builds and runs the image on one).
 
-CI has no engine, so this proves what the image depends on instead: every
-path docker/Dockerfile and docker/compose.yaml name exists; the image's
-build steps are the Makefile's (docker/apt-deps.sh, `make install`), run
-here for real; the installed daemon, started with the image's ENTRYPOINT
-and CMD, serves and passes the image's HEALTHCHECK command, and the
-compose file's client command records from it; and the runtime stage's
-package list provides every library the daemon links or loads."""
+What `make test` proves here: every path docker/Dockerfile and docker/compose.yaml name exists;
+the image's build steps are the Makefile's (docker/apt-deps.sh, `make install`), run here for
+real; the installed daemon, started with the image's ENTRYPOINT and CMD and its SONARSIM_LISTEN,
+serves and passes the image's HEALTHCHECK command, and the compose files' client commands record
+from it; the image's user and group are 10001, as the token overlay's instructions assume;
+docker/runtime-files.sh finds every file the serving daemon maps; and the runtime stage's
+package list provides the client's Python and nothing more."""
 
 from __future__ import annotations
 
@@ -28,8 +29,9 @@ from stdout_lines import wait_for_line
 
 DOCKERFILE = ROOT / "docker" / "Dockerfile"
 COMPOSE = ROOT / "docker" / "compose.yaml"
-RUNTIME_PACKAGES = ROOT / "docker" / "debian-runtime-packages.txt"
-PORT = "4750"  # the image's port, in its ENTRYPOINT and HEALTHCHECK
+CLIENT_PACKAGES = ROOT / "docker" / "debian-client-packages.txt"
+PORT = "4750"  # the image's port, in its SONARSIM_LISTEN
+SERVICE = ROOT / "docker" / "service.sh"  # the image's sonarsim-service
 
 
 # --- the Dockerfile --------------------------------------------------------------------------------------------
@@ -145,16 +147,26 @@ def run_paths(stage: Stage) -> list[tuple[Instruction, str, PurePosixPath]]:
             workdir = workdir / i.args
         elif i.keyword == "RUN":
             for word in i.words():
-                if "/" in word and not word.startswith(("/", "-", "$")) and "=" not in word and "://" not in word:
+                # Not an absolute path, an option, a variable, a redirection, an assignment or a URL.
+                named = not word.startswith(("/", "-", "$", ">", "<")) and "=" not in word and "://" not in word
+                if "/" in word and named:
                     found.append((i, word, workdir / word))
     return found
 
 
-def test_the_image_has_a_build_stage_and_a_runtime_stage_on_bookworm_slim():
-    assert [s.base for s in STAGES] == ["debian:bookworm-slim", "debian:bookworm-slim"]
-    assert STAGES[0].name == "build"
-    copied_lists = {p.name for p in copied_files(RUNTIME).values()}
-    assert "debian-runtime-packages.txt" in copied_lists and "debian-packages.txt" not in copied_lists
+STAGE = {s.name: s for s in STAGES}
+
+
+def test_the_stages_build_on_bookworm_slim_and_only_the_client_installs_packages():
+    assert [(s.name, s.base) for s in STAGES] == [
+        ("build", "debian:bookworm-slim"),
+        ("base", "debian:bookworm-slim"),
+        ("client", "base"),
+        ("runtime", "base"),
+    ]
+    lists = {name: {p.name for p in copied_files(s).values() if p.suffix == ".txt"} for name, s in STAGE.items()}
+    assert lists["client"] == {CLIENT_PACKAGES.name}
+    assert lists["runtime"] == lists["base"] == set()  # the daemon's libraries are runtime-files.sh's
 
 
 def test_every_copy_source_exists_in_the_build_context():
@@ -206,11 +218,34 @@ def test_the_build_stage_installs_packages_with_the_makefiles_command():
     assert recipe in [i.args for i in STAGES[0].all("RUN")]
 
 
-def test_the_runtime_stage_runs_as_a_user_that_is_not_root():
+def option(words: list[str], name: str) -> str:
+    """The value of `name VALUE` among a command's words."""
+    assert name in words, f"no {name} in {words}"
+    return words[words.index(name) + 1]
+
+
+def image_user() -> tuple[str, str, str]:
+    """(name, uid, gid) of the runtime stage's USER, as its groupadd and useradd make them."""
     user = RUNTIME.last("USER").args.split(":")[0]
+    run = next(i for i in STAGE["base"].all("RUN") if "useradd" in i.args)
+    commands, command = [], []
+    for w in run.words() + ["&&"]:
+        if w == "&&":
+            commands.append(command)
+            command = []
+        else:
+            command.append(w)
+    useradd = next(c for c in commands if c[0] == "useradd")
+    groupadd = next(c for c in commands if c[0] == "groupadd")
+    assert useradd[-1] == user and groupadd[-1] == user, f"{DOCKERFILE}:{run.line}: no user and group {user}"
+    return user, option(useradd, "--uid"), option(groupadd, "--gid")
+
+
+def test_the_runtime_stage_runs_as_a_user_that_is_not_root_of_uid_and_gid_10001():
+    user, uid, gid = image_user()
     assert user not in ("root", "0")
-    useradd = next(i for i in RUNTIME.all("RUN") if "useradd" in i.args)
-    assert user in useradd.words(), f"{DOCKERFILE}:{useradd.line}: useradd makes no user {user}"
+    # Fixed, so that what is given to a container (a secret, a device) can be made readable to it.
+    assert (uid, gid) == ("10001", "10001")
 
 
 # --- the compose file ------------------------------------------------------------------------------------------
@@ -270,7 +305,7 @@ def read_list(path: Path) -> list[str]:
 
 @pytest.mark.skipif(shutil.which("apt-cache") is None, reason="apt-cache is absent: not a Debian system")
 def test_runtime_packages_are_debian_packages():
-    packages = read_list(RUNTIME_PACKAGES)
+    packages = read_list(CLIENT_PACKAGES)
     assert packages
     shown = subprocess.run(
         ["apt-cache", "show", "--no-all-versions", *packages], capture_output=True, text=True, timeout=60
@@ -292,23 +327,37 @@ class Installed:
     prefix: Path
     config: Path
     url: str
+    port: str
     maps: list[str]  # the files the serving daemon has mapped
 
 
+def image_env() -> dict[str, str]:
+    """The runtime stage's ENV settings."""
+    return dict(w.split("=", 1) for i in RUNTIME.all("ENV") for w in i.words())
+
+
 def image_argv(installed_prefix: Path, config: Path, command: list[str] | None = None) -> list[str]:
-    """The image's ENTRYPOINT and CMD (or `command`, a service's), its paths made this machine's and its
-    port any free one."""
+    """The image's ENTRYPOINT and CMD (or `command`, a service's), its paths made this machine's."""
     argv = RUNTIME.last("ENTRYPOINT").words() + (RUNTIME.last("CMD").words() if command is None else command)
-    assert argv[0] == "sonarsimd"
-    mapped = [str(installed_prefix / "bin" / "sonarsimd")]
-    for a in argv[1:]:
-        a = a.replace(f":{PORT}", ":0")
-        mapped.append(str(config) + a[len("/config") :] if a.startswith("/config/") else a)
-    return mapped
+    assert argv[0] == "sonarsim-service", argv
+    return [str(installed_prefix / "bin" / argv[0])] + [
+        str(config) + a[len("/config") :] if a.startswith("/config/") else a for a in argv[1:]
+    ]
+
+
+def service_env(installed_prefix: Path, listen: str | None = None) -> dict[str, str]:
+    """The environment the image runs its ENTRYPOINT and HEALTHCHECK in, on this machine: its PATH's
+    first folder the installed prefix's (no Python client: the image has none); SONARSIM_LISTEN the
+    image's on any free port, or `listen`."""
+    image = image_env()
+    listen = listen or image["SONARSIM_LISTEN"].replace(f":{PORT}", ":0")
+    path = f"{installed_prefix / 'bin'}:{os.environ['PATH']}"
+    return {**os.environ, "PATH": path, "SONARSIM_LISTEN": listen}
 
 
 MAKE_INSTALL = next(i for i in STAGES[0].all("RUN") if i.words()[:2] == ["make", "install"])
-MAKE_VARIABLES = dict(w.split("=", 1) for w in MAKE_INSTALL.words()[2:])
+MAKE_WORDS = MAKE_INSTALL.words()
+MAKE_VARIABLES = dict(w.split("=", 1) for w in MAKE_WORDS[2 : MAKE_WORDS.index("&&") if "&&" in MAKE_WORDS else None])
 IMAGE_PREFIX = MAKE_VARIABLES["PREFIX"]  # where the image has the daemon, its shaders, scenes and client
 
 
@@ -323,7 +372,8 @@ def test_the_runtime_stage_finds_the_installed_executables_on_its_path():
     path = next(i.args for i in RUNTIME.all("ENV") if i.args.startswith("PATH="))
     assert path.removeprefix("PATH=").split(":")[0] == f"{IMAGE_PREFIX}/bin"
     client = next(i for i in STAGES[0].all("RUN") if "venv" in i.args)
-    assert f"{IMAGE_PREFIX}/bin/sonarsim" in client.words()
+    venv = option(client.words(), "--system-site-packages")
+    assert STAGE["client"].last("ENTRYPOINT").words() == [f"{venv}/bin/sonarsim"]
 
 
 @pytest.fixture(scope="module")
@@ -339,6 +389,11 @@ def installed(tmp_path_factory):
     )
     assert done.returncode == 0, done.stdout + done.stderr
 
+    # The build stage installs docker/service.sh as sonarsim-service beside the daemon.
+    install = next(i for i in STAGES[0].all("RUN") if str(SERVICE.relative_to(ROOT)) in i.words())
+    assert f"{IMAGE_PREFIX}/bin/sonarsim-service" in install.words(), f"{DOCKERFILE}:{install.line}"
+    shutil.copy(SERVICE, prefix / "bin" / "sonarsim-service")
+
     copy = next(i for i in RUNTIME.all("COPY") if i.words()[-1] == "/config/")
     source = copy.words()[0]
     assert source.startswith(IMAGE_PREFIX + "/"), f"{DOCKERFILE}:{copy.line}: {source}"
@@ -351,7 +406,7 @@ def installed(tmp_path_factory):
         stderr=subprocess.STDOUT,
         text=True,
         bufsize=1,
-        env={**os.environ, "HOME": str(root)},
+        env={**service_env(prefix), "HOME": str(root)},
     )
     try:
         line = wait_for_line(proc, "listening on ", 120, copy_to=root / "sonarsimd.out")
@@ -363,7 +418,7 @@ def installed(tmp_path_factory):
                 if len(ln.split(None, 5)) == 6
             }
         )
-        yield Installed(prefix, config, f"tcp://127.0.0.1:{port}", maps)
+        yield Installed(prefix, config, f"tcp://127.0.0.1:{port}", port, maps)
     except (TimeoutError, EOFError) as e:
         proc.kill()
         pytest.fail(f"the installed daemon did not listen ({e}):\n{(root / 'sonarsimd.out').read_text()}")
@@ -393,8 +448,17 @@ def healthcheck_argv() -> list[str]:
 
 def test_the_healthcheck_command_passes_against_the_image_command(installed):
     argv = healthcheck_argv()
-    assert argv[0] == "sonarsim" and argv[-1] == f"tcp://127.0.0.1:{PORT}", argv
-    check = sonarsim_cli(*argv[1:-1], installed.url)
+    assert argv == ["sonarsim-service", "health"], argv
+    # The daemon serves the image's all-interfaces address; the check asks it on the loopback.
+    listen = image_env()["SONARSIM_LISTEN"].replace(f":{PORT}", f":{installed.port}")
+    assert listen.startswith("tcp://0.0.0.0:")
+    check = subprocess.run(
+        [str(installed.prefix / "bin" / argv[0]), *argv[1:]],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=service_env(installed.prefix, listen),
+    )
     assert check.returncode == 0, check.stderr
     # The config it serves is the one at /config, not the source tree's.
     assert f"scene: {installed.config / 'world.sdf'}" in check.stdout.splitlines()
@@ -406,7 +470,13 @@ def test_the_installed_daemon_reads_its_installed_shaders(installed, tmp_path):
     missing = copy / "share" / "sonarsim" / "shaders" / "gbuffer.frag"
     missing.unlink()
     # --once: one frame and exit, so that a daemon that found shaders elsewhere ends too.
-    done = subprocess.run([*image_argv(copy, installed.config), "--once"], capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [*image_argv(copy, installed.config), "--once"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=service_env(copy),
+    )
     assert done.returncode != 0
     assert f"shader not found: {missing}" in done.stdout + done.stderr
 
@@ -415,7 +485,9 @@ def test_the_compose_client_command_records_from_the_image_command(installed, tm
     from sonarsim.recording import read_recording
 
     client = SERVICES["client"]
-    assert client["entrypoint"] == ["sonarsim"]
+    # The client image's ENTRYPOINT is the client's CLI, whose arguments the command gives.
+    assert client["build"]["target"] == "client" and "entrypoint" not in client
+    assert STAGE["client"].last("ENTRYPOINT").words()[0].endswith("/bin/sonarsim")
     args = [
         a.replace(f"tcp://sonarsimd:{PORT}", installed.url).replace("/recordings/", f"{tmp_path}/")
         for a in client["command"]
@@ -448,6 +520,33 @@ def test_the_token_overlay_gives_each_service_the_secret_its_command_reads():
         assert dockerignored(str(file)), f"{TOKEN_OVERLAY}: secret {name}'s {file} would be in the build context"
 
 
+def test_the_token_overlays_chgrp_is_the_images_group():
+    """The overlay's comments say how to make the secret readable to the image's user: by its group."""
+    commands = [ln for ln in TOKEN_OVERLAY.read_text().splitlines() if ln.startswith("#") and "chgrp" in ln]
+    assert commands, f"{TOKEN_OVERLAY}: no chgrp in its instructions"
+    _, _, gid = image_user()
+    for line in commands:
+        words = shlex.split(line.lstrip("#"))
+        assert words[words.index("chgrp") + 1] == gid, f"{TOKEN_OVERLAY}: {line.strip()} is not the image's group {gid}"
+
+
+# Compose v1.29 (Debian 12's docker-compose) refuses any other top-level key; v2 reads these too.
+COMPOSE_V1_KEYS = {"version", "services", "volumes", "networks", "secrets", "configs"}
+
+
+@pytest.mark.parametrize("path", [COMPOSE, TOKEN_OVERLAY], ids=lambda p: p.name)
+def test_the_compose_files_use_only_top_level_keys_compose_v1_reads(path):
+    keys = {k for k in yaml.safe_load(path.read_text()) if not k.startswith("x-")}
+    assert keys <= COMPOSE_V1_KEYS, f"{path}: {sorted(keys - COMPOSE_V1_KEYS)} would be refused by Compose v1"
+
+
+def test_the_compose_project_is_named_where_v1_and_v2_read_it():
+    env = dict(
+        ln.split("=", 1) for ln in (COMPOSE.parent / ".env").read_text().splitlines() if ln and not ln.startswith("#")
+    )
+    assert env.get("COMPOSE_PROJECT_NAME") == "sonarsim"
+
+
 def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed, tmp_path):
     from sonarsim.recording import read_recording
 
@@ -461,7 +560,9 @@ def test_the_token_overlay_client_records_from_a_daemon_with_the_token(installed
     argv = image_argv(
         installed.prefix, installed.config, [local(a) for a in OVERLAY["services"]["sonarsimd"]["command"]]
     )
-    proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+    proc = subprocess.Popen(
+        argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1, env=service_env(installed.prefix)
+    )
     try:
         url = "tcp://127.0.0.1:" + wait_for_line(proc, "listening on ", 120).rsplit(":", 1)[1].strip()
         args = [local(a).replace(f"tcp://sonarsimd:{PORT}", url) for a in OVERLAY["services"]["client"]["command"]]
@@ -531,35 +632,107 @@ def closure(roots: set[str], deps: dict[str, set[str]]) -> set[str]:
     return seen
 
 
-def needed_files(installed: Installed) -> list[str]:
-    """Every shared library the two executables link (ldd), every one the serving daemon has mapped
-    (Mesa's EGL vendor and driver come by dlopen), and the client's interpreter and standard library."""
-    libs = set()
-    for exe in ("sonarsimd", "sonarsimd-osmesa"):
-        listed = subprocess.run(
-            ["ldd", str(installed.prefix / "bin" / exe)], capture_output=True, text=True, timeout=60
-        )
-        assert listed.returncode == 0 and "not found" not in listed.stdout, listed.stdout + listed.stderr
-        libs |= set(re.findall(r"=> (/\S+)", listed.stdout))
-    libs |= {m for m in installed.maps if re.search(r"\.so(\.|$)", m) and not m.startswith(str(installed.prefix))}
+def python_files() -> list[str]:
+    """The client's interpreter, standard library and NumPy, which its venv takes from the system."""
     python = shutil.which("python3", path="/usr/bin")
     assert python, "/usr/bin/python3 is missing (the build list's python3)"
-    stdlib = subprocess.run(
-        [python, "-c", "import argparse; print(argparse.__file__)"], capture_output=True, text=True, timeout=60
-    ).stdout.strip()
-    return sorted(libs | {python, stdlib})
+    found = subprocess.run(
+        [python, "-c", "import argparse, numpy; print(argparse.__file__); print(numpy.__file__)"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert found.returncode == 0, f"{python}: {found.stderr} (the runtime list's python3-numpy: apt-get install it)"
+    return [python, *found.stdout.split()]
 
 
-def test_the_runtime_list_provides_every_library_the_daemon_needs_and_nothing_more(installed):
-    files = needed_files(installed)
-    assert any("libEGL_mesa" in f for f in files), "the daemon mapped no Mesa EGL vendor library"
+def test_the_runtime_list_provides_the_clients_python_and_nothing_more():
+    files = python_files()
     by_file = owners(files)
     orphans = [f for f, pkgs in by_file.items() if not pkgs]
     assert not orphans, f"from no Debian package: {orphans}"
     deps = installed_dependencies()
-    listed = set(read_list(RUNTIME_PACKAGES))
+    listed = set(read_list(CLIENT_PACKAGES))
     provided = closure(listed, deps)
     uncovered = {f: sorted(p) for f, p in by_file.items() if not p & provided}
-    assert not uncovered, f"{RUNTIME_PACKAGES.name} brings no package that ships: {uncovered}"
+    assert not uncovered, f"{CLIENT_PACKAGES.name} brings no package that ships: {uncovered}"
     redundant = [p for p in sorted(listed) if all(pkgs & closure(listed - {p}, deps) for pkgs in by_file.values())]
-    assert not redundant, f"{RUNTIME_PACKAGES.name}: the others already bring {redundant}"
+    assert not redundant, f"{CLIENT_PACKAGES.name}: the others already bring {redundant}"
+
+
+RUNTIME_FILES = ROOT / "docker" / "runtime-files.sh"
+
+
+def test_runtime_files_gathers_every_file_the_serving_daemon_maps(installed, tmp_path):
+    """The image's libraries are what docker/runtime-files.sh finds (the build stage runs it): run
+    here on the installed daemon, with no package left to a base image, it must gather every file
+    the daemon started as the image starts it has mapped, under the names the loader asks for."""
+    run = next(i for i in STAGES[0].all("RUN") if str(RUNTIME_FILES.relative_to(ROOT)) in i.words())
+    words = run.words()
+    script = words.index(str(RUNTIME_FILES.relative_to(ROOT)))
+    assert words[script + 1] == IMAGE_PREFIX, f"{DOCKERFILE}:{run.line}"
+    staging, meshes = tmp_path / "runtime", ROOT / words[script + 3]
+    (tmp_path / "base").write_text("")
+    done = subprocess.run(
+        ["sh", str(RUNTIME_FILES), str(installed.prefix), str(staging), str(meshes), str(tmp_path / "base")],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    mapped = [
+        m
+        for m in installed.maps
+        if Path(m).is_file() and not m.startswith(str(installed.prefix)) and ".cache/" not in m
+    ]
+    assert any("libEGL_mesa" in m for m in mapped), "the daemon mapped no Mesa EGL vendor library"
+    missing = [m for m in mapped if not (staging / os.path.realpath(m).lstrip("/")).is_file()]
+    assert not missing, f"{RUNTIME_FILES.name} leaves out what the daemon maps: {missing}"
+    # Every library the executables link resolves, in the gathered tree, by the name the loader asks for.
+    for exe in ("sonarsimd", "sonarsimd-osmesa"):
+        listed = subprocess.run(["ldd", str(installed.prefix / "bin" / exe)], capture_output=True, text=True)
+        for name, path in re.findall(r"^\s*(\S+) => (/\S+)", listed.stdout, re.M):
+            where = staging / os.path.realpath(os.path.dirname(path)).lstrip("/") / name
+            assert where.exists(), f"{exe} links {name} ({path}); {RUNTIME_FILES.name} gives no {where}"
+
+
+# --- the README's CI examples ----------------------------------------------------------------------------------
+
+
+def readme_ci_examples() -> list[dict]:
+    """The YAML blocks of the README's 'In a CI pipeline' section, parsed."""
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("### In a CI pipeline") :]
+    section = section[: section.index("\n### ", 1)]
+    blocks = re.findall(r"```yaml\n(.*?)```", section, re.S)
+    assert len(blocks) == 2, "the section should hold a GitHub Actions and a GitLab CI example"
+    return [yaml.safe_load(b) for b in blocks]
+
+
+def image_port() -> str:
+    exposed = RUNTIME.last("EXPOSE").words()
+    assert exposed == [PORT] and image_env()["SONARSIM_LISTEN"].endswith(f":{PORT}")
+    return PORT
+
+
+def test_the_github_actions_example_runs_the_image_as_a_service_on_its_port():
+    github, _ = readme_ci_examples()
+    (job,) = github["jobs"].values()
+    service = job["services"]["sonarsimd"]
+    assert service["image"].rsplit(":", 1)[0].endswith("/sonarsim")
+    assert service["ports"] == [f"{image_port()}:{image_port()}"]
+    runs = [step["run"] for step in job["steps"] if "run" in step]
+    assert f"sonarsim info tcp://127.0.0.1:{image_port()}" in runs
+    assert "pip install ./clients/python" in runs and (ROOT / "clients/python/pyproject.toml").exists()
+
+
+def test_the_gitlab_example_names_the_service_and_a_scene_the_image_has():
+    _, gitlab = readme_ci_examples()
+    (job,) = gitlab.values()
+    (service,) = job["services"]
+    assert service["alias"] == "sonarsimd"
+    config = option(service["command"], "--config")
+    # The image's built-in scenes are the repository's scenes/, installed under the prefix.
+    built_in = f"{IMAGE_PREFIX}/share/sonarsim/scenes/"
+    assert config.startswith(built_in) and (ROOT / "scenes" / config[len(built_in) :]).is_file(), config
+    assert f"sonarsim --wait 60 info tcp://sonarsimd:{image_port()}" in job["script"]
