@@ -119,7 +119,7 @@ test: build format-check unit integration
 
 unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
-	$(PYTEST) --ignore=tests/integration/python
+	$(PYTEST) -m "not integration"
 
 integration: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L integration

@@ -1,4 +1,5 @@
-"""Shared fixtures: the built executables and a runner for them."""
+"""Shared fixtures: the built executables and a runner for them; and every test here marked
+`integration`, which `make unit` deselects (pytest.ini)."""
 
 import os
 import signal
@@ -10,6 +11,13 @@ from stdout_lines import wait_for_line
 
 ROOT = Path(__file__).resolve().parents[3]
 BUILD = Path(os.environ.get("SONARSIM_BUILD_DIR", ROOT / "build"))
+HERE = Path(__file__).resolve().parent
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if HERE in Path(item.fspath).resolve().parents:
+            item.add_marker(pytest.mark.integration)
 
 
 @pytest.fixture(scope="session")
