@@ -4,8 +4,8 @@
 #   chgrp 10001 docker/sonarsim-token && chmod 640 docker/sonarsim-token
 #   docker compose -f docker/compose.yaml -f docker/compose.token.yaml up --build
 # A secret is a bind mount of the host file at /run/secrets/NAME, so the
-# image's user (uid 10001) must be able to read it. The HEALTHCHECK's
-# `sonarsim info` needs no token.
+# images' user must be able to read it: its group, gid 10001, can. The
+# HEALTHCHECK (sonarsim-health) needs no token.
 services:
   sonarsimd:
     command: ["--config", "/config/sonar.yaml", "--token-file", "/run/secrets/sonarsim_token"]
