@@ -39,6 +39,6 @@ def test_a_plain_pip_install_of_a_client_leaves_nothing_untracked_or_in_the_imag
     assert done.returncode == 0, done.stdout + done.stderr
     assert untracked() - before == set()
     # What it wrote beside the sources stays out of the image's build context too.
-    leftovers = [f for d in ("build",) if (ROOT / client / d).exists() for f in every_file_under(f"{client}/{d}")]
+    leftovers = every_file_under(f"{client}/build")
     assert leftovers, f"pip left no {client}/build/: this test no longer tries what it means to"
     assert [f for f in leftovers if not dockerignored(f)] == []
