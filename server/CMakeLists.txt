@@ -43,6 +43,7 @@ add_library(sonarsim_core STATIC
   src/scene/shapes.cpp
   src/scene/mesh_loader.cpp
   src/scene/mesh_tiling.cpp
+  src/scene/subdivision.cpp
   src/scene/scene_stats.cpp
   src/scene/sdf_world.cpp
   src/parallel/ordered_stage.cpp
@@ -54,6 +55,7 @@ add_library(sonarsim_core STATIC
   src/sonar/forward_looking_sonar.cpp
   src/sonar/sonar_spec.cpp
   src/sonar/fls_pipeline.cpp
+  src/sonar/refraction.cpp
   src/sonar/field_table.cpp
   src/sonar/sonar_kind.cpp
   src/sonar/sonar_kinds.cpp
@@ -64,6 +66,8 @@ add_library(sonarsim_core STATIC
   src/sonar/first_returns.cpp
   src/acoustics/absorption.cpp
   src/acoustics/sound_speed.cpp
+  src/acoustics/sound_speed_profile.cpp
+  src/acoustics/eigenrays.cpp
   src/acoustics/beam_pattern.cpp
   src/acoustics/propagation.cpp
   src/acoustics/speckle.cpp

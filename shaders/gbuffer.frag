@@ -13,6 +13,11 @@ uniform vec2 pixelStep;
 
 in vec3 vEye;
 in vec3 vNormal;
+#ifdef REFRACTION
+in vec3 vRay;
+in float vReached;
+in float vDepth;
+#endif
 
 out vec4 gbuffer;
 out vec2 rangeGradient;
@@ -20,9 +25,18 @@ out vec2 rangeGradient;
 void main()
 {
     float range = length(vEye);
+#ifdef REFRACTION
+    // No eigenray reaches a shadow zone, nor anything above the sea surface:
+    // neither echoes nor hides what lies behind it.
+    if (vReached < 0.5 || vDepth < 0.0) discard;
+    // Drawn where the sonar sees it, the surface is met by the bent ray.
+    vec3 ray = normalize(vRay);
+#else
+    vec3 ray = vEye / range;
+#endif
     // Every geometry carries per-vertex normals (the scene loader sees to it).
     // Surfaces are two-sided: a ray can see either face of a thin plate.
-    float cosIncidence = abs(dot(normalize(vNormal), vEye / range));
+    float cosIncidence = abs(dot(normalize(vNormal), ray));
     gbuffer = vec4(range, cosIncidence, surface, 1.0);
 
     // On the facet's plane the range along the ray d = (u, w, -1) is

@@ -32,6 +32,13 @@ void validate(const AcousticConfig& c) {
     within("speckle_cell", c.speckleCell, 1e-4, 1.0, " m");
     if (c.noiseFloorDb) within("noise_floor_db", *c.noiseFloorDb, -300.0, 0.0, " dB");
     within("gain_noise_db", c.gainNoiseDb, 0.0, 20.0, " dB");
+    within("refraction_max_edge", c.refractionMaxEdge, 0.05, 100.0, " m");
+    if (c.surfaceZ && !std::isfinite(*c.surfaceZ)) throw std::invalid_argument("surface.z: must be finite");
+    // A profile's depths are measured down from the surface, which must then be placed.
+    if (c.profile && c.refraction && !c.profile->isoSpeed() && !c.surfaceZ)
+        throw std::invalid_argument(
+            "water.profile: its depths are below the sea surface; give surface: {z: <the surface's world height>}, "
+            "or refraction: false");
 }
 
 }  // namespace sonarsim::acoustics

@@ -8,6 +8,7 @@
 
 #include "acoustics/absorption.hpp"
 #include "acoustics/propagation.hpp"
+#include "acoustics/sound_speed_profile.hpp"
 
 namespace sonarsim::acoustics {
 
@@ -31,6 +32,11 @@ struct AcousticConfig {
     double speckleCell = 0.005;          // speckle_cell: m, the size of one scatterer's cell
     std::optional<double> noiseFloorDb;  // noise_floor_db: mean noise energy per bin, dB re the source; unset = none
     double gainNoiseDb = 0.0;            // gain_noise_db: σ of a per-ping gain, dB; 0 = none
+    // The water column (MODEL.md, "The water column" and "Refraction").
+    std::optional<SoundSpeedProfile> profile;  // water.profile or water.profile_file; unset: one speed everywhere
+    std::optional<double> surfaceZ;            // surface.z: the sea surface's world height, m; depths are below it
+    bool refraction = true;                    // refraction: rays bend through the profile (a uniform one bends none)
+    double refractionMaxEdge = 2.0;            // refraction_max_edge: m; longer triangle edges are split for the warp
 };
 
 // Throws std::invalid_argument("<key>: ...") for the first value out of range.

@@ -20,6 +20,7 @@
 #include "output/scene_export.hpp"
 #include "render/shader_program.hpp"
 #include "scene/scene_error.hpp"
+#include "sonar/refraction.hpp"
 #include "sonar/sonar_kind.hpp"
 #include "sonar/sonar_model.hpp"
 #include "sonar/view_plan.hpp"
@@ -177,9 +178,14 @@ int run(int argc, char** argv) {
         paths.insert(paths.end(), env.begin(), env.end());
         return scene::ResourceResolver(paths);
     }();
-    const scene::Scene world = scene::loadSdfWorld(config.scene, resolver, config.materials);
+    scene::Scene world = scene::loadSdfWorld(config.scene, resolver, config.materials);
     std::cout << "scene: " << config.scene.string() << " (" << world.visuals << " visuals, " << world.triangles
               << " triangles)\n";
+    std::vector<const acoustics::AcousticConfig*> acoustics;
+    for (const auto& s : config.sonars) acoustics.push_back(&s.fls.acoustics);
+    if (const auto split = sonar::subdivideForRefraction(*world.root, acoustics))
+        std::cout << "refraction: " << split->trianglesBefore << " triangles split into " << split->trianglesAfter
+                  << "\n";
     if (config.exportScene) {
         output::exportTriangles(world, *config.exportScene);
         std::cout << "wrote " << config.exportScene->string()

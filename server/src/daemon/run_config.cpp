@@ -10,6 +10,7 @@
 
 #include "acoustics/decibels.hpp"
 #include "acoustics/sound_speed.hpp"
+#include "acoustics/sound_speed_profile.hpp"
 #include "daemon/config_fields.hpp"
 #include "io/endpoint.hpp"
 #include "sonar/presets.hpp"
@@ -45,8 +46,53 @@ Pose yamlPose(const YAML::Node& node, const std::string& key) {
     return poseFromRpyDeg(v[0], v[1], v[2], v[3], v[4], v[5]);
 }
 
+// `water.profile`: a list of [depth, speed] or of {depth, temperature, salinity}; errors name the item's line.
+acoustics::SoundSpeedProfile readProfile(const YAML::Node& v, const std::string& field) {
+    const char* expected = ": expected a list of [depth, speed] or of {depth, temperature, salinity}";
+    if (!v.IsSequence()) throw ConfigError(field + expected);
+    std::vector<acoustics::ProfilePoint> points;
+    std::vector<acoustics::WaterSample> samples;
+    std::vector<std::string> where;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const YAML::Node& item = v[i];
+        const std::string at =
+            field + "[" + std::to_string(i) + "] (line " + std::to_string(item.Mark().line + 1) + ")";
+        where.push_back(at);
+        if (item.IsSequence() && item.size() == 2) {
+            points.push_back({scalar<double>(item[0], at + " depth"), scalar<double>(item[1], at + " speed")});
+        } else if (item.IsMap()) {
+            acoustics::WaterSample s;
+            for (const auto& kv : item) {
+                const auto k = kv.first.as<std::string>();
+                if (k == "depth")
+                    s.depth = scalar<double>(kv.second, at + ".depth");
+                else if (k == "temperature")
+                    s.temperature = scalar<double>(kv.second, at + ".temperature");
+                else if (k == "salinity")
+                    s.salinity = scalar<double>(kv.second, at + ".salinity");
+                else
+                    throw ConfigError(at + "." + k + ": unknown key (expected depth, temperature, salinity)");
+            }
+            if (!item["depth"] || !item["temperature"])
+                throw ConfigError(at + ": needs depth and temperature (salinity: 35 unless given)");
+            samples.push_back(s);
+        } else {
+            throw ConfigError(at + expected);
+        }
+        if (!points.empty() && !samples.empty())
+            throw ConfigError(at + ": mixes [depth, speed] points and {depth, temperature} samples; use one form");
+    }
+    try {
+        return samples.empty() ? acoustics::SoundSpeedProfile::fromPoints(points, field, where)
+                               : acoustics::SoundSpeedProfile::fromWater(samples, field, where);
+    } catch (const std::invalid_argument& e) {
+        throw ConfigError(e.what());
+    }
+}
+
 // The keys `node` gives, into `a`; the others keep their value (a preset's, or the default).
-void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::AcousticConfig& a,
+// Files it names are relative to `base`, the config's folder.
+void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path& base, acoustics::AcousticConfig& a,
                    bool& soundSpeedFromWater) {
     if (!node.IsMap()) throw ConfigError(at + ": expected a map of acoustic terms");
     for (const auto& kv : node) {
@@ -56,11 +102,22 @@ void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::Aco
         if (key == "absorption")
             a.absorption = scalar<bool>(v, field);
         else if (key == "water") {
-            if (!v.IsMap()) throw ConfigError(field + ": expected {temperature, salinity, depth, ph}");
+            if (!v.IsMap())
+                throw ConfigError(field + ": expected {temperature, salinity, depth, ph, profile or profile_file}");
+            if (v["profile"] && v["profile_file"])
+                throw ConfigError(field + ": give profile or profile_file, not both");
             for (const auto& w : v) {
                 const auto k = w.first.as<std::string>();
                 const std::string f = field + "." + k;
-                if (k == "temperature")
+                if (k == "profile")
+                    a.profile = readProfile(w.second, f);
+                else if (k == "profile_file") {
+                    try {
+                        a.profile = acoustics::readSvpFile(base / text(w.second, f));
+                    } catch (const std::invalid_argument& e) {
+                        throw ConfigError(f + ": " + e.what());
+                    }
+                } else if (k == "temperature")
                     a.water.temperature = scalar<double>(w.second, f);
                 else if (k == "salinity")
                     a.water.salinity = scalar<double>(w.second, f);
@@ -69,7 +126,8 @@ void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::Aco
                 else if (k == "ph")
                     a.water.pH = scalar<double>(w.second, f);
                 else
-                    throw ConfigError(f + ": unknown key (expected temperature, salinity, depth, ph)");
+                    throw ConfigError(
+                        f + ": unknown key (expected temperature, salinity, depth, ph, profile, profile_file)");
             }
             soundSpeedFromWater = true;
         } else if (key == "tvg") {
@@ -98,11 +156,24 @@ void readAcoustics(const YAML::Node& node, const std::string& at, acoustics::Aco
             a.noiseFloorDb = scalar<double>(v, field);
         else if (key == "gain_noise_db")
             a.gainNoiseDb = scalar<double>(v, field);
+        else if (key == "surface") {
+            if (!v.IsMap()) throw ConfigError(field + ": expected {z}");
+            for (const auto& w : v) {
+                const auto k = w.first.as<std::string>();
+                if (k == "z")
+                    a.surfaceZ = scalar<double>(w.second, field + ".z");
+                else
+                    throw ConfigError(field + "." + k + ": unknown key (expected z)");
+            }
+        } else if (key == "refraction")
+            a.refraction = scalar<bool>(v, field);
+        else if (key == "refraction_max_edge")
+            a.refractionMaxEdge = scalar<double>(v, field);
         else
             throw ConfigError(field +
                               ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
                               "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
-                              "gain_noise_db)");
+                              "gain_noise_db, surface, refraction, refraction_max_edge)");
     }
 }
 
@@ -179,7 +250,7 @@ void readField(const sonar::Field& f, const YAML::Node& v, const std::string& at
     setField(f, spec, value, at);
 }
 
-SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
+SonarSpec readSonar(const YAML::Node& node, const std::string& at, const fs::path& base) {
     if (!node.IsMap()) throw ConfigError(at + ": expected a map");
     // The type first: what the other keys mean depends on it.
     const sonar::SonarKind& kind =
@@ -200,7 +271,7 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
         else if (key == "mount")
             spec.mount = yamlPose(v, field);
         else if (key == "acoustics")
-            readAcoustics(v, field, spec.fls.acoustics, soundSpeedFromWater);
+            readAcoustics(v, field, base, spec.fls.acoustics, soundSpeedFromWater);
         else if (key == "render_size") {
             if (!v.IsSequence() || v.size() != 2) throw ConfigError(field + ": expected [width, height]");
             spec.fls.renderSize = sonar::RenderSize{scalar<int>(v[0], field), scalar<int>(v[1], field)};
@@ -210,8 +281,11 @@ SonarSpec readSonar(const YAML::Node& node, const std::string& at) {
             refuseSonarKey(kind, key, field);
         soundSpeedGiven = soundSpeedGiven || key == "sound_speed";
     }
+    // The speed the sonar assumes (c0): the profile's at the transducer's depth, else Mackenzie's of its water.
     if (soundSpeedFromWater && !soundSpeedGiven)
-        spec.fls.soundSpeed = acoustics::mackenzieSoundSpeed(spec.fls.acoustics.water);
+        spec.fls.soundSpeed = spec.fls.acoustics.profile
+                                  ? spec.fls.acoustics.profile->speedAt(spec.fls.acoustics.water.depth)
+                                  : acoustics::mackenzieSoundSpeed(spec.fls.acoustics.water);
     return spec;
 }
 
@@ -315,7 +389,7 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                     throw ConfigError("sonars: expected a list of one or more sonars");
                 c.sonars.clear();
                 for (std::size_t i = 0; i < v.size(); ++i)
-                    c.sonars.push_back(readSonar(v[i], "sonars[" + std::to_string(i) + "]"));
+                    c.sonars.push_back(readSonar(v[i], "sonars[" + std::to_string(i) + "]", base));
             } else if (key == "listen") {
                 c.listen.clear();
                 if (v.IsSequence())

@@ -219,11 +219,70 @@ sonars:
         yamlError("sonars: [{acoustics: {colour: red}}]\n").rfind("FILE: sonars[0].acoustics.colour: unknown key", 0),
         0u);
     EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {ph: 8, tide: 1}}}]\n"),
-              "FILE: sonars[0].acoustics.water.tide: unknown key (expected temperature, salinity, depth, ph)");
+              "FILE: sonars[0].acoustics.water.tide: unknown key (expected temperature, salinity, depth, ph, profile, "
+              "profile_file)");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {pulse_length: -1}}]\n"),
               "sonars[0].acoustics.pulse_length: must be within [0, 0.1] s, got -1");
     EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{sound_speed: 1500, acoustics: {water: {salinity: 80}}}]\n"),
               "sonars[0].acoustics.water.salinity: must be within [0, 45] ppt, got 80");
+}
+
+TEST(RunConfig, TheWaterColumnComesFromAListOrAFile) {
+    test::TempDir dir;
+    dir.write("cast.asvp", "( SoundVelocity 1.0 0 202612221000 0 0 -1 0 0 MVS01_00000 P 0003 )\n0 1520\n10 1490\n");
+    daemon::RunConfig c;
+    daemon::loadConfigFile(dir.write("w.yaml", R"(
+sonars:
+  - name: a
+    acoustics:
+      water: {depth: 5, profile: [[0, 1520], [5, 1519], [15, 1490]]}
+      surface: {z: 12.5}
+      refraction_max_edge: 0.5
+  - name: b
+    acoustics:
+      water: {profile: [{depth: 0, temperature: 25}, {depth: 1000, temperature: 25, salinity: 35}]}
+      refraction: false
+  - {name: c, acoustics: {water: {profile_file: cast.asvp}, surface: {z: 0}}}
+)"),
+                           c);
+    const auto& a = c.sonars[0].fls.acoustics;
+    ASSERT_TRUE(a.profile && a.surfaceZ);
+    EXPECT_EQ(a.profile->points().size(), 3u);
+    EXPECT_DOUBLE_EQ(*a.surfaceZ, 12.5);
+    EXPECT_DOUBLE_EQ(a.refractionMaxEdge, 0.5);
+    EXPECT_TRUE(a.refraction);
+    // The sonar assumes the profile's speed at its water's depth.
+    EXPECT_DOUBLE_EQ(c.sonars[0].fls.soundSpeed, 1519.0);
+    // Temperature and salinity through Mackenzie: its check value at 1000 m.
+    EXPECT_NEAR(c.sonars[1].fls.acoustics.profile->speedAt(1000), 1550.744, 1e-3);
+    EXPECT_FALSE(c.sonars[1].fls.acoustics.refraction);
+    EXPECT_DOUBLE_EQ(c.sonars[2].fls.acoustics.profile->speedAt(5), 1505.0);
+    c.scene = "x.sdf";
+    EXPECT_NO_THROW(daemon::validate(c));
+}
+
+TEST(RunConfig, ABadProfileIsAConfigErrorNamingItsLine) {
+    EXPECT_EQ(yamlError("sonars:\n  - acoustics:\n      water:\n        profile:\n          - [0, 1500]\n"
+                        "          - [10, 1500]\n          - [5, 1490]\n"),
+              "FILE: sonars[0].acoustics.water.profile[2] (line 7): depths must increase: 5 m follows 10 m");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {profile: [[0, 1500], [10, 2000]]}}}]\n"),
+              "FILE: sonars[0].acoustics.water.profile[1] (line 1): speed must be within [1300, 1800] m/s, got 2000");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {profile: [[0, 1500]]}}}]\n"),
+              "FILE: sonars[0].acoustics.water.profile: needs at least two points, got 1");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {profile: [[0, 1500], {depth: 9, temperature: 9}]}}}]\n"),
+              "FILE: sonars[0].acoustics.water.profile[1] (line 1): mixes [depth, speed] points and {depth, "
+              "temperature} samples; use one form");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {water: {profile: [[0, fast], [9, 1500]]}}}]\n"),
+              "FILE: sonars[0].acoustics.water.profile[0] (line 1) speed: expected a number, got 'fast'");
+    const std::string missing = yamlError("sonars: [{acoustics: {water: {profile_file: none.svp}}}]\n");
+    EXPECT_NE(missing.find("sonars[0].acoustics.water.profile_file: "), std::string::npos) << missing;
+    EXPECT_NE(missing.find("none.svp: cannot read the sound-velocity profile"), std::string::npos) << missing;
+    // A layered column needs the surface its depths are measured from.
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {water: {profile: [[0, 1520], [9, 1490]]}}}]\n"),
+              "sonars[0].acoustics.water.profile: its depths are below the sea surface; give surface: {z: <the "
+              "surface's world height>}, or refraction: false");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {refraction_max_edge: 0}}]\n"),
+              "sonars[0].acoustics.refraction_max_edge: must be within [0.05, 100] m, got 0");
 }
 
 TEST(RunConfig, MaterialsChangeBuiltInsAndAddNewOnes) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <string>
 
 #include <osg/Group>
@@ -156,9 +157,53 @@ GBufferRenderer::~GBufferRenderer() {
     gc_ = nullptr;
 }
 
+void GBufferRenderer::setRefraction(const RefractionTable& table) {
+    if (table.columns < 2 || table.rows < 2 || table.texels.size() != 4u * table.columns * table.rows)
+        throw RenderError("a refraction table needs 2 × 2 nodes or more, four floats each");
+    osg::StateSet* ss = viewer_->getSceneData()->getOrCreateStateSet();
+    if (!refractionImage_) {
+        refractionImage_ = new osg::Image;
+        osg::ref_ptr<osg::Texture2D> texture = new osg::Texture2D;
+        texture->setImage(refractionImage_);
+        texture->setInternalFormat(GL_RGBA32F_ARB);
+        texture->setSourceFormat(GL_RGBA);
+        texture->setSourceType(GL_FLOAT);
+        // The shader fetches nodes and interpolates itself, in full float.
+        texture->setFilter(osg::Texture::MIN_FILTER, osg::Texture::NEAREST);
+        texture->setFilter(osg::Texture::MAG_FILTER, osg::Texture::NEAREST);
+        texture->setResizeNonPowerOfTwoHint(false);
+        constexpr int kUnit = 7;  // clear of any unit a scene's own textures use
+        ss->setTextureAttribute(kUnit, texture, osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
+        ss->addUniform(new osg::Uniform("refractionTable", kUnit));
+        ss->addUniform(new osg::Uniform("refractionGrid", osg::Vec3()));
+        for (auto& cam : cameras_) {
+            upInEye_.push_back(new osg::Uniform("upInEye", osg::Vec3(0, 1, 0)));
+            cam->getOrCreateStateSet()->addUniform(upInEye_.back());
+        }
+    }
+    // Copied, since the caller's table may go before the upload.
+    refractionImage_->setImage(
+        table.columns, table.rows, 1, GL_RGBA32F_ARB, GL_RGBA, GL_FLOAT,
+        [&] {
+            auto* copy = new unsigned char[table.texels.size() * sizeof(float)];
+            std::memcpy(copy, table.texels.data(), table.texels.size() * sizeof(float));
+            return copy;
+        }(),
+        osg::Image::USE_NEW_DELETE);
+    ss->getUniform("refractionGrid")
+        ->set(osg::Vec3(float(table.step), float(table.firstDepth), float(table.sourceDepth)));
+}
+
 const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, RenderTimings* timings) {
-    for (size_t i = 0; i < views_.size(); ++i)
-        cameras_[i]->setViewMatrix(osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw)));
+    for (size_t i = 0; i < views_.size(); ++i) {
+        const osg::Matrixd view = osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw));
+        cameras_[i]->setViewMatrix(view);
+        if (refractionImage_) {
+            osg::Vec3d up = osg::Matrixd::transform3x3(osg::Vec3d(0, 0, 1), view);
+            up.normalize();
+            upInEye_[i]->set(osg::Vec3(up));
+        }
+    }
     const auto t0 = Clock::now();
     viewer_->frame();
     drawn_ = true;

@@ -10,13 +10,16 @@
 #include <memory>
 #include <vector>
 
+#include <osg/Image>
 #include <osg/Node>
 #include <osg/Program>
 #include <osg/Texture2D>
+#include <osg/Uniform>
 #include <osgViewer/Viewer>
 
 #include "geometry/pose.hpp"
 #include "gl/headless_context.hpp"
+#include "render/refraction_table.hpp"
 #include "render/view_spec.hpp"
 
 namespace sonarsim::render {
@@ -44,6 +47,11 @@ public:
     // Renders every view at `sonarPose` (sonar frame FLU in world ENU).
     const std::vector<GBuffer>& render(const Pose& sonarPose, RenderTimings* timings = nullptr);
 
+    // From now on, draws every vertex where `table` says a sonar sees it.
+    // `program` must be the REFRACTION variant (loadGBufferProgram). A new
+    // table replaces the last, for the next render.
+    void setRefraction(const RefractionTable& table);
+
     // The G-buffers of the last render, one per view (zeros before the first).
     const std::vector<GBuffer>& gbuffers() const { return gbuffers_; }
 
@@ -64,6 +72,8 @@ private:
     osg::ref_ptr<osg::GraphicsContext> gc_;
     osg::ref_ptr<osgViewer::Viewer> viewer_;
     std::vector<osg::ref_ptr<osg::Camera>> cameras_;
+    osg::ref_ptr<osg::Image> refractionImage_;         // null: no refraction
+    std::vector<osg::ref_ptr<osg::Uniform>> upInEye_;  // per view: the world's up in eye coordinates
     bool firstFrameChecked_ = false;
     bool drawn_ = false;  // a frame has been drawn with this state
 };

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <osg/Program>
 
@@ -13,8 +15,10 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-// Reads gbuffer.vert and gbuffer.frag from `shaderDir`; throws RenderError
+// Reads gbuffer.vert and gbuffer.frag from `shaderDir`, with each of
+// `defines` (REFRACTION: shaders/gbuffer.vert) defined; throws RenderError
 // naming the file that is missing or empty.
-osg::ref_ptr<osg::Program> loadGBufferProgram(const std::filesystem::path& shaderDir);
+osg::ref_ptr<osg::Program> loadGBufferProgram(const std::filesystem::path& shaderDir,
+                                              const std::vector<std::string>& defines = {});
 
 }  // namespace sonarsim::render

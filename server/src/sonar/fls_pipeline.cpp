@@ -26,14 +26,21 @@ render::ClipPlanes clipPlanesFor(const FlsConfig& c, const std::vector<render::V
 FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
                          const std::filesystem::path& shaderDir, const FlsConfig& config)
     : sonar_(config, scene.surfaces),
-      renderer_(context, scene.root, render::loadGBufferProgram(shaderDir), sonar_.views(),
-                clipPlanesFor(sonar_.config(), sonar_.views())) {}
+      refraction_(
+          Refraction::forConfig(sonar_.config().acoustics, sonar_.config().soundSpeed, sonar_.config().maxRange)),
+      renderer_(context, scene.root,
+                render::loadGBufferProgram(
+                    shaderDir, refraction_ ? std::vector<std::string>{"REFRACTION"} : std::vector<std::string>{}),
+                sonar_.views(), clipPlanesFor(sonar_.config(), sonar_.views())) {}
 
 using Clock = std::chrono::steady_clock;
 
 FlsPipeline::Rendered FlsPipeline::render(const Pose& sonarPose, double timestamp) {
     render::RenderTimings rt;
     const auto t0 = Clock::now();
+    if (refraction_)
+        if (const render::RefractionTable* table = refraction_->update(sonarPose.Pos().Z()))
+            renderer_.setRefraction(*table);
     renderer_.render(sonarPose, &rt);
     const double wall = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return {sonarPose, timestamp, rt.renderMs, rt.readbackMs, wall};

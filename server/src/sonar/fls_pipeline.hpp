@@ -10,6 +10,7 @@
 #include "render/gbuffer_renderer.hpp"
 #include "scene/sdf_world.hpp"
 #include "sonar/forward_looking_sonar.hpp"
+#include "sonar/refraction.hpp"
 
 namespace sonarsim::sonar {
 
@@ -53,8 +54,12 @@ public:
     // The last G-buffers, one per view, for inspection and tests.
     const std::vector<render::GBuffer>& gbuffers() const { return renderer_.gbuffers(); }
 
+    // Whether the renderer warps the scene through a layered water column.
+    bool refracts() const { return refraction_.has_value(); }
+
 private:
     ForwardLookingSonar sonar_;
+    std::optional<Refraction> refraction_;  // none: straight rays, and the plain shader
     render::GBufferRenderer renderer_;
     std::uint64_t pingNumber_ = 0;
 };

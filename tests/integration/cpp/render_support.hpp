@@ -28,7 +28,8 @@ inline Rendered renderWorld(const std::string& sdf, const sonar::FlsConfig& conf
                             std::vector<std::filesystem::path> resourcePaths = {}) {
     TempDir dir;
     const auto file = dir.write("world.sdf", sdf);
-    const scene::Scene scene = scene::loadSdfWorld(file, scene::ResourceResolver(std::move(resourcePaths)));
+    scene::Scene scene = scene::loadSdfWorld(file, scene::ResourceResolver(std::move(resourcePaths)));
+    sonar::subdivideForRefraction(*scene.root, {&config.acoustics});
     sonar::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), config);
     Rendered r;
     r.frame = pipeline.ping(sonarPose, 0.0);
