@@ -56,6 +56,7 @@ add_library(sonarsim_core STATIC
   src/sonar/sonar_spec.cpp
   src/sonar/fls_pipeline.cpp
   src/sonar/refraction.cpp
+  src/sonar/surface_multipath.cpp
   src/sonar/field_table.cpp
   src/sonar/sonar_kind.cpp
   src/sonar/sonar_kinds.cpp
@@ -68,6 +69,7 @@ add_library(sonarsim_core STATIC
   src/acoustics/sound_speed.cpp
   src/acoustics/sound_speed_profile.cpp
   src/acoustics/eigenrays.cpp
+  src/acoustics/image_source.cpp
   src/acoustics/beam_pattern.cpp
   src/acoustics/propagation.cpp
   src/acoustics/speckle.cpp

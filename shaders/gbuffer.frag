@@ -13,10 +13,12 @@ uniform vec2 pixelStep;
 
 in vec3 vEye;
 in vec3 vNormal;
+#if defined(REFRACTION) || defined(MIRROR)
+in float vDepth;
+#endif
 #ifdef REFRACTION
 in vec3 vRay;
 in float vReached;
-in float vDepth;
 #endif
 
 out vec4 gbuffer;
@@ -25,10 +27,13 @@ out vec2 rangeGradient;
 void main()
 {
     float range = length(vEye);
+#if defined(REFRACTION) || defined(MIRROR)
+    // Nothing above the sea surface echoes, nor hides what lies behind it.
+    if (vDepth < 0.0) discard;
+#endif
 #ifdef REFRACTION
-    // No eigenray reaches a shadow zone, nor anything above the sea surface:
-    // neither echoes nor hides what lies behind it.
-    if (vReached < 0.5 || vDepth < 0.0) discard;
+    // Nor does a shadow zone, which no eigenray reaches.
+    if (vReached < 0.5) discard;
     // Drawn where the sonar sees it, the surface is met by the bent ray.
     vec3 ray = normalize(vRay);
 #else

@@ -5,18 +5,30 @@
 // vertex is drawn where the sonar would place it (render/refraction_table.hpp):
 // at its true azimuth, its eigenray's launch elevation, and the range c0·t of
 // its travel time. The eye sits at the sonar, so eye space is centred there.
+//
+// MIRROR (defined for a sonar with surface multipath): a view whose
+// `mirrored` is 1 draws the scene reflected in the sea surface, the image
+// sources of the paths that bounce off it (MODEL.md, "Multipath").
 #version 130
 
 out vec3 vEye;
 out vec3 vNormal;
 
+#if defined(REFRACTION) || defined(MIRROR)
+uniform vec3 upInEye;  // the world's up, in this view's eye coordinates
+out float vDepth;      // true depth below the sea surface, m
+#endif
+
+#ifdef MIRROR
+uniform float mirrored;      // 1: this view draws the scene's image in the surface
+uniform float sonarDepth;    // m below the surface
+#endif
+
 #ifdef REFRACTION
 uniform sampler2D refractionTable;
 uniform vec3 refractionGrid;  // (node step m, first row's depth m, sonar depth m)
-uniform vec3 upInEye;         // the world's up, in this view's eye coordinates
 out vec3 vRay;                // the ray's direction of travel where it meets the surface
 out float vReached;           // 1, or 0 in a shadow zone
-out float vDepth;             // true depth below the surface, m
 
 // Bilinear between nodes, in full float (a texture unit's filter weights have 8 bits).
 vec4 refractionAt(vec2 node)
@@ -37,6 +49,14 @@ void main()
 {
     vec4 eye = gl_ModelViewMatrix * gl_Vertex;
     vNormal = gl_NormalMatrix * gl_Normal;
+#ifdef MIRROR
+    vDepth = sonarDepth - dot(eye.xyz, upInEye);
+    if (mirrored > 0.5) {
+        // The surface is the plane dot(eye, up) = sonarDepth.
+        eye.xyz -= 2.0 * (dot(eye.xyz, upInEye) - sonarDepth) * upInEye;
+        vNormal -= 2.0 * dot(vNormal, upInEye) * upInEye;
+    }
+#endif
 #ifdef REFRACTION
     float height = dot(eye.xyz, upInEye);
     vec3 level = eye.xyz - height * upInEye;

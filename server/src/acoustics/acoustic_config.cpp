@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace sonarsim::acoustics {
 
@@ -34,6 +35,16 @@ void validate(const AcousticConfig& c) {
     within("gain_noise_db", c.gainNoiseDb, 0.0, 20.0, " dB");
     within("refraction_max_edge", c.refractionMaxEdge, 0.05, 100.0, " m");
     if (c.surfaceZ && !std::isfinite(*c.surfaceZ)) throw std::invalid_argument("surface.z: must be finite");
+    within("surface.roughness", c.surfaceRoughness, 0.0, 10.0, " m");
+    if (c.multipathOrder < 0 || c.multipathOrder > 1)
+        throw std::invalid_argument("multipath.order: must be 0 (off) or 1 (one surface bounce), got " +
+                                    std::to_string(c.multipathOrder));
+    if (c.multipathOrder > 0 && !c.surfaceZ)
+        throw std::invalid_argument("multipath.order: paths bounce off the sea surface; give surface: {z: ...}");
+    // Image sources hold for straight rays; a bent ray's bounce is not a mirror image.
+    if (c.multipathOrder > 0 && c.profile && c.refraction && !c.profile->isoSpeed())
+        throw std::invalid_argument(
+            "multipath.order: not supported through a layered profile yet; set refraction: false or multipath order 0");
     // A profile's depths are measured down from the surface, which must then be placed.
     if (c.profile && c.refraction && !c.profile->isoSpeed() && !c.surfaceZ)
         throw std::invalid_argument(

@@ -157,13 +157,22 @@ void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path
         else if (key == "gain_noise_db")
             a.gainNoiseDb = scalar<double>(v, field);
         else if (key == "surface") {
-            if (!v.IsMap()) throw ConfigError(field + ": expected {z}");
+            if (!v.IsMap()) throw ConfigError(field + ": expected {z, roughness}");
             for (const auto& w : v) {
                 const auto k = w.first.as<std::string>();
                 if (k == "z")
                     a.surfaceZ = scalar<double>(w.second, field + ".z");
+                else if (k == "roughness")
+                    a.surfaceRoughness = scalar<double>(w.second, field + ".roughness");
                 else
-                    throw ConfigError(field + "." + k + ": unknown key (expected z)");
+                    throw ConfigError(field + "." + k + ": unknown key (expected z, roughness)");
+            }
+        } else if (key == "multipath") {
+            if (!v.IsMap()) throw ConfigError(field + ": expected {order}");
+            for (const auto& w : v) {
+                const auto k = w.first.as<std::string>();
+                if (k != "order") throw ConfigError(field + "." + k + ": unknown key (expected order)");
+                a.multipathOrder = scalar<int>(w.second, field + ".order");
             }
         } else if (key == "refraction")
             a.refraction = scalar<bool>(v, field);
@@ -173,7 +182,7 @@ void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path
             throw ConfigError(field +
                               ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
                               "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
-                              "gain_noise_db, surface, refraction, refraction_max_edge)");
+                              "gain_noise_db, surface, refraction, refraction_max_edge, multipath)");
     }
 }
 

@@ -176,10 +176,7 @@ void GBufferRenderer::setRefraction(const RefractionTable& table) {
         ss->setTextureAttribute(kUnit, texture, osg::StateAttribute::ON | osg::StateAttribute::OVERRIDE);
         ss->addUniform(new osg::Uniform("refractionTable", kUnit));
         ss->addUniform(new osg::Uniform("refractionGrid", osg::Vec3()));
-        for (auto& cam : cameras_) {
-            upInEye_.push_back(new osg::Uniform("upInEye", osg::Vec3(0, 1, 0)));
-            cam->getOrCreateStateSet()->addUniform(upInEye_.back());
-        }
+        addUpUniforms();
     }
     // Copied, since the caller's table may go before the upload.
     refractionImage_->setImage(
@@ -194,11 +191,32 @@ void GBufferRenderer::setRefraction(const RefractionTable& table) {
         ->set(osg::Vec3(float(table.step), float(table.firstDepth), float(table.sourceDepth)));
 }
 
+void GBufferRenderer::addUpUniforms() {
+    if (!upInEye_.empty()) return;
+    for (auto& cam : cameras_) {
+        upInEye_.push_back(new osg::Uniform("upInEye", osg::Vec3(0, 1, 0)));
+        cam->getOrCreateStateSet()->addUniform(upInEye_.back());
+    }
+}
+
+void GBufferRenderer::setSeaSurface(double z) {
+    if (!seaSurfaceZ_) {
+        addUpUniforms();
+        sonarDepth_ = new osg::Uniform("sonarDepth", 0.0f);
+        viewer_->getSceneData()->getOrCreateStateSet()->addUniform(sonarDepth_);
+        for (size_t i = 0; i < views_.size(); ++i)
+            cameras_[i]->getOrCreateStateSet()->addUniform(
+                new osg::Uniform("mirrored", views_[i].mirrored ? 1.0f : 0.0f));
+    }
+    seaSurfaceZ_ = z;
+}
+
 const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, RenderTimings* timings) {
+    if (sonarDepth_) sonarDepth_->set(float(*seaSurfaceZ_ - sonarPose.Pos().Z()));
     for (size_t i = 0; i < views_.size(); ++i) {
         const osg::Matrixd view = osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw));
         cameras_[i]->setViewMatrix(view);
-        if (refractionImage_) {
+        if (!upInEye_.empty()) {
             osg::Vec3d up = osg::Matrixd::transform3x3(osg::Vec3d(0, 0, 1), view);
             up.normalize();
             upInEye_[i]->set(osg::Vec3(up));

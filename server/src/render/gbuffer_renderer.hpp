@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <osg/Image>
@@ -51,6 +52,10 @@ public:
     // `program` must be the REFRACTION variant (loadGBufferProgram). A new
     // table replaces the last, for the next render.
     void setRefraction(const RefractionTable& table);
+    // The sea surface at world height `z`: views marked `mirrored` draw the
+    // scene's image in it, and nothing above it is drawn. `program` must be
+    // the MIRROR variant.
+    void setSeaSurface(double z);
 
     // The G-buffers of the last render, one per view (zeros before the first).
     const std::vector<GBuffer>& gbuffers() const { return gbuffers_; }
@@ -64,6 +69,9 @@ private:
         osg::ref_ptr<osg::Texture2D> rangeGradient;
     };
     void checkProgramLinked() const;
+    // The per-view uniform of the world's up in eye coordinates, which the
+    // REFRACTION and MIRROR variants use; made on first need.
+    void addUpUniforms();
 
     std::vector<ViewSpec> views_;
     std::vector<GBuffer> gbuffers_;
@@ -74,6 +82,8 @@ private:
     std::vector<osg::ref_ptr<osg::Camera>> cameras_;
     osg::ref_ptr<osg::Image> refractionImage_;         // null: no refraction
     std::vector<osg::ref_ptr<osg::Uniform>> upInEye_;  // per view: the world's up in eye coordinates
+    std::optional<double> seaSurfaceZ_;
+    osg::ref_ptr<osg::Uniform> sonarDepth_;  // m below the sea surface, each render
     bool firstFrameChecked_ = false;
     bool drawn_ = false;  // a frame has been drawn with this state
 };

@@ -14,6 +14,8 @@ struct ViewSpec {
     double tanHalfHeight = 0.0;
     int width = 0;  // pixels
     int height = 0;
+    // Draws the scene reflected in the sea surface (GBufferRenderer::setSeaSurface).
+    bool mirrored = false;
 };
 
 // The float G-buffer of one view, read back as GL stores it (bottom row first).

@@ -23,15 +23,26 @@ render::ClipPlanes clipPlanesFor(const FlsConfig& c, const std::vector<render::V
     return {std::max(0.05, 0.5 * c.minRange / corner), 2.0 * c.maxRange};
 }
 
+namespace {
+// The shader's variants a sonar needs (shaders/gbuffer.vert); none for straight rays and no surface.
+std::vector<std::string> shaderVariants(const FlsConfig& c, const std::optional<Refraction>& refraction) {
+    std::vector<std::string> defines;
+    if (refraction) defines.push_back("REFRACTION");
+    if (c.acoustics.multipathOrder > 0) defines.push_back("MIRROR");
+    return defines;
+}
+}  // namespace
+
 FlsPipeline::FlsPipeline(gl::HeadlessContext& context, const scene::Scene& scene,
                          const std::filesystem::path& shaderDir, const FlsConfig& config)
     : sonar_(config, scene.surfaces),
       refraction_(
           Refraction::forConfig(sonar_.config().acoustics, sonar_.config().soundSpeed, sonar_.config().maxRange)),
       renderer_(context, scene.root,
-                render::loadGBufferProgram(
-                    shaderDir, refraction_ ? std::vector<std::string>{"REFRACTION"} : std::vector<std::string>{}),
-                sonar_.views(), clipPlanesFor(sonar_.config(), sonar_.views())) {}
+                render::loadGBufferProgram(shaderDir, shaderVariants(sonar_.config(), refraction_)),
+                sonar_.renderedViews(), clipPlanesFor(sonar_.config(), sonar_.views())) {
+    if (sonar_.config().acoustics.multipathOrder > 0) renderer_.setSeaSurface(*sonar_.config().acoustics.surfaceZ);
+}
 
 using Clock = std::chrono::steady_clock;
 

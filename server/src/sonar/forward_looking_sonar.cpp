@@ -71,6 +71,11 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vec
       laws_(surfaceLaws(surfaces, config_.soundSpeed)),
       cerqueiraAlpha_(cerqueiraAlpha(config_)) {
     views_ = planViews(config_);
+    rendered_ = views_;
+    if (config_.acoustics.multipathOrder > 0) {
+        multipath_.emplace(config_.acoustics, config_.frequency, config_.soundSpeed);
+        rendered_ = SurfaceMultipath::withImages(views_);
+    }
     for (int b = 0; b < config_.beams; ++b)
         beamAzimuths_.push_back(static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
     for (int k = 0; k < config_.bins; ++k)
@@ -118,11 +123,13 @@ void ForwardLookingSonar::retune(const FlsConfig& config) {
     echo_ = acoustics::EchoModel(config_.acoustics, echoGeometry(config_));
     laws_ = surfaceLaws(materials_, config_.soundSpeed);
     cerqueiraAlpha_ = cerqueiraAlpha(config_);
+    if (multipath_) multipath_.emplace(config_.acoustics, config_.frequency, config_.soundSpeed);
 }
 
 SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
                                           std::uint64_t pingNumber, double timestamp, BinningStats* stats) {
-    if (gbuffers.size() != views_.size()) throw std::logic_error("makeFrame: one G-buffer per view expected");
+    if (gbuffers.size() != rendered_.size())
+        throw std::logic_error("makeFrame: one G-buffer per rendered view expected");
     SonarFrame f;
     f.pingNumber = pingNumber;
     f.timestamp = timestamp;
@@ -141,10 +148,10 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     const bool seed = config_.acoustics.law == acoustics::EchoLaw::Cerqueira2016;
     const bool speckle = config_.acoustics.speckle && !seed;
     if (seed && !means_) means_.emplace(config_.beams, config_.bins);
-    if (speckle && !speckleCells_) {
+    if ((speckle || multipath_) && directions_.empty())
         for (const auto& v : views_) directions_.push_back(pixelDirections(v));
-        speckleCells_.emplace(config_.beams, config_.bins);
-    }
+    if (speckle && !speckleCells_) speckleCells_.emplace(config_.beams, config_.bins);
+    if (multipath_ && !seed) multipath_->prepare(gbuffers, directions_, sonarPose);
     const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
     const Surfaces surfaces{materials_.empty() ? nullptr : &laws_};
     const SpeckleField field{nullptr,      sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell,
@@ -172,6 +179,10 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
                                               speckle ? &view : nullptr, speckle ? &*speckleCells_ : nullptr);
             partial[w].hits += s.hits;
             partial[w].rejected += s.rejected;
+            if (multipath_)
+                for (const SurfaceMultipath::Path& p : multipath_->paths(i))
+                    accumulateWeighted(p.gbuffer, p.weights.data(), taps.data(), taps.data() + taps.size(), bins_,
+                                       surfaces);
         }
         if (!seed) bins_.finishBeams(f.data, share.firstBeam, share.endBeam);
         if (speckle) speckleCells_->factorsBeams(speckle_, share.firstBeam, share.endBeam);

@@ -14,6 +14,7 @@
 #include "sonar/fls_config.hpp"
 #include "sonar/range_binner.hpp"
 #include "sonar/sonar_frame.hpp"
+#include "sonar/surface_multipath.hpp"
 
 namespace sonarsim::sonar {
 
@@ -30,8 +31,11 @@ public:
     // ConfigError if invalid, std::logic_error if the geometry differs.
     void retune(const FlsConfig& config);
     const std::vector<render::ViewSpec>& views() const { return views_; }
+    // What the renderer must draw for makeFrame: views(), then, with
+    // multipath, each of them mirrored in the sea surface.
+    const std::vector<render::ViewSpec>& renderedViews() const { return rendered_; }
 
-    // `gbuffers[i]` is the render of `views()[i]` at `sonarPose`. Binned in
+    // `gbuffers[i]` is the render of `renderedViews()[i]` at `sonarPose`. Binned in
     // parallel, one share of the beams per core; integer sums make the frame
     // independent of how the work was shared.
     SonarFrame makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose, std::uint64_t pingNumber,
@@ -49,6 +53,7 @@ private:
 
     FlsConfig config_;
     std::vector<render::ViewSpec> views_;
+    std::vector<render::ViewSpec> rendered_;
     std::vector<Share> shares_;
     std::unique_ptr<parallel::WorkerPool> pool_;
     std::vector<float> beamAzimuths_;
@@ -56,9 +61,10 @@ private:
     BinAccumulator bins_;
     acoustics::EchoModel echo_;
     std::vector<acoustics::Material> materials_;
-    std::vector<acoustics::SurfaceLaw> laws_;  // for the sound speed in force
-    // Speckle only: each view pixel's direction in the sonar frame and the
-    // cells' phasors; built on the first ping that needs them.
+    std::vector<acoustics::SurfaceLaw> laws_;    // for the sound speed in force
+    std::optional<SurfaceMultipath> multipath_;  // multipath.order 1 only
+    // Speckle and multipath only: each view pixel's direction in the sonar
+    // frame, and speckle's cells' phasors; built on the first ping that needs them.
     std::vector<std::vector<float>> directions_;
     std::optional<SpeckleAccumulator> speckleCells_;
     std::vector<float> speckle_;

@@ -206,9 +206,10 @@ std::int64_t floorToInt(double x) {
 
 // One loop for both, so that a ping with speckle reads each tap once; without
 // it the speckle code is not there at all.
-template <bool kSpeckle>
+template <bool kSpeckle, bool kWeighted>
 BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const PixelTap* last, BinAccumulator& acc,
-                     const Surfaces& surfaces, const SpeckleField* field, SpeckleAccumulator* speckle) {
+                     const Surfaces& surfaces, const SpeckleField* field, SpeckleAccumulator* speckle,
+                     const float* weights) {
     BinningStats stats;
     const RangeWindow& w = acc.window();
     const float* px = g.rgba.data();
@@ -234,7 +235,11 @@ BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const Pixe
         const float gCol = grad[2 * static_cast<size_t>(t->pixel)];
         const float gRow = grad[2 * static_cast<size_t>(t->pixel) + 1];
         const auto [range, spread, ramp] = tapRange(p, gCol, gRow, *t);
-        const double patch = surfaces.patchEnergy(p[2], p[1], t->solidAngle);
+        double patch = surfaces.patchEnergy(p[2], p[1], t->solidAngle);
+        if constexpr (kWeighted) {
+            patch *= weights[t->pixel];
+            if (patch == 0.0) continue;  // a path that does not exist for this pixel
+        }
         const float energy = static_cast<float>(patch);
         // NaN or infinity in any input poisons this sum.
         if (!std::isfinite(range + spread + energy)) {
@@ -269,8 +274,13 @@ BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const Pixe
 
 BinningStats accumulate(const render::GBuffer& g, const PixelTap* first, const PixelTap* last, BinAccumulator& acc,
                         const Surfaces& surfaces, const SpeckleField* field, SpeckleAccumulator* speckle) {
-    if (field && speckle) return binTaps<true>(g, first, last, acc, surfaces, field, speckle);
-    return binTaps<false>(g, first, last, acc, surfaces, nullptr, nullptr);
+    if (field && speckle) return binTaps<true, false>(g, first, last, acc, surfaces, field, speckle, nullptr);
+    return binTaps<false, false>(g, first, last, acc, surfaces, nullptr, nullptr, nullptr);
+}
+
+BinningStats accumulateWeighted(const render::GBuffer& g, const float* weights, const PixelTap* first,
+                                const PixelTap* last, BinAccumulator& acc, const Surfaces& surfaces) {
+    return binTaps<false, true>(g, first, last, acc, surfaces, nullptr, nullptr, weights);
 }
 
 BinningStats accumulate(const render::GBuffer& g, const std::vector<PixelTap>& taps, BinAccumulator& acc,

@@ -237,6 +237,10 @@ BinningStats accumulate(const render::GBuffer& gbuffer, const std::vector<PixelT
 BinningStats accumulate(const render::GBuffer& gbuffer, const PixelTap* first, const PixelTap* last,
                         BinAccumulator& bins, const Surfaces& surfaces, const SpeckleField* field,
                         SpeckleAccumulator* speckle);
+// The same, each pixel's energy times `weights[pixel]` (a path's share of
+// it: multipath's reflection losses); no speckle cells.
+BinningStats accumulateWeighted(const render::GBuffer& gbuffer, const float* weights, const PixelTap* first,
+                                const PixelTap* last, BinAccumulator& bins, const Surfaces& surfaces);
 // Adds each tap's sigmoid of the Cerqueira simulator's intensity (α in Np/m) to the cell of its centre range.
 void accumulateCerqueira(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, const RangeWindow& window,
                          double alphaNepersPerMetre, MeanAccumulator& means, const Surfaces& surfaces = {});
