@@ -36,6 +36,8 @@ void validate(const AcousticConfig& c) {
     within("refraction_max_edge", c.refractionMaxEdge, 0.05, 100.0, " m");
     if (c.surfaceZ && !std::isfinite(*c.surfaceZ)) throw std::invalid_argument("surface.z: must be finite");
     within("surface.roughness", c.surfaceRoughness, 0.0, 10.0, " m");
+    // The ocean's measured S_v spans about −100 to −40 dB (Urick §8.2); the bounds leave margin.
+    if (c.volumeScatteringDb) within("volume_scattering_db", *c.volumeScatteringDb, -150.0, -20.0, " dB");
     if (c.multipathOrder < 0 || c.multipathOrder > 1)
         throw std::invalid_argument("multipath.order: must be 0 (off) or 1 (one surface bounce), got " +
                                     std::to_string(c.multipathOrder));

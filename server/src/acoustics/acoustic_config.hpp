@@ -40,6 +40,8 @@ struct AcousticConfig {
     // Paths that bounce off the sea surface (MODEL.md, "Multipath").
     int multipathOrder = 0;         // multipath.order: surface bounces a path may take, 0 (off) or 1
     double surfaceRoughness = 0.0;  // surface.roughness: RMS wave height σ, m
+    // volume_scattering_db: S_v, dB re 1 m⁻¹ (per m³ and steradian); unset = no volume reverberation
+    std::optional<double> volumeScatteringDb;
 };
 
 // Throws std::invalid_argument("<key>: ...") for the first value out of range.

@@ -15,8 +15,11 @@
 #include "acoustics/propagation.hpp"
 #include "acoustics/sound_speed.hpp"
 #include "acoustics/speckle.hpp"
+#include "geometry/pose.hpp"
 
 using namespace sonarsim::acoustics;
+using sonarsim::deg2rad;
+using sonarsim::kPi;
 
 namespace {
 Water water(double t, double s, double depth, double pH) { return Water{t, s, depth, pH}; }
@@ -224,6 +227,51 @@ TEST(EchoModel, NoiseIsSeededByPingAndRefusesBadValues) {
     } catch (const std::invalid_argument& e) {
         EXPECT_STREQ(e.what(), "water.temperature: must be within [-2, 40] °C, got nan");
     }
+}
+
+TEST(Reverberation, ABeamsSolidAngleIsItsAzimuthTimesItsElevationsCosineIntegral) {
+    // Hard cut: Δφ (sin e₁ − sin e₀) for the region of azimuth width Δφ and elevations e₀..e₁.
+    EXPECT_NEAR(beamSolidAngle(0.01, deg2rad(20), false), 0.01 * 2 * std::sin(deg2rad(10)), 1e-15);
+    // With the two-way pattern, by the trapezoid rule on 20 000 steps, out to the first nulls.
+    const double k = lineApertureK(deg2rad(20)), edge = std::asin(kPi / k);
+    double trapezoid = 0;
+    const int n = 20000;
+    for (int i = 0; i <= n; ++i) {
+        const double el = -edge + 2 * edge * i / n, b = linePattern(el, k);
+        trapezoid += (i == 0 || i == n ? 0.5 : 1.0) * b * b * std::cos(el);
+    }
+    trapezoid *= 2 * edge / n;
+    EXPECT_NEAR(beamSolidAngle(0.01, deg2rad(20), true), 0.01 * trapezoid, 1e-9);
+    // Narrower than the hard cut: the pattern's square falls off inside the −3 dB width.
+    EXPECT_LT(beamSolidAngle(0.01, deg2rad(20), true), beamSolidAngle(0.01, deg2rad(20), false));
+}
+
+TEST(Reverberation, TheVolumeGivesSvOmegaDeltaRPerBinAndSpecklesItPerPing) {
+    EchoGeometry g;
+    g.beams = 8;
+    g.bins = 2000;
+    g.binLength = 0.02;
+    g.beamSpacing = deg2rad(0.5);
+    g.aperture = deg2rad(20);
+    g.frequency = 350e3;
+    AcousticConfig c;
+    c.volumeScatteringDb = -70.0;
+    const double expected = 1e-7 * g.beamSpacing * 2 * std::sin(deg2rad(10)) * 0.02;
+    const EchoModel plain(c, g);
+    EXPECT_NEAR(plain.volumeReverberation(), expected, 1e-12 * expected);
+    std::vector<float> flat(16000, 0.0f);
+    plain.apply(flat, nullptr, 0);
+    for (float v : flat) ASSERT_NEAR(v, expected, 1e-6 * expected);
+    c.speckle = true;
+    const EchoModel speckled(c, g);
+    std::vector<float> a(16000, 0.0f), b(16000, 0.0f), next(16000, 0.0f);
+    speckled.apply(a, nullptr, 3);
+    speckled.apply(b, nullptr, 3);
+    speckled.apply(next, nullptr, 4);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, next);
+    // Exponential with the same mean: 16 000 draws put it within 1.6 % (2σ).
+    EXPECT_NEAR(std::accumulate(a.begin(), a.end(), 0.0) / a.size(), expected, 0.016 * expected);
 }
 
 TEST(Materials, ReflectionCoefficientsAndTheFacetTerm) {

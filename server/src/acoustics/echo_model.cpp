@@ -93,6 +93,21 @@ void convolveBeams(std::vector<float>& data, int beams, int bins, const std::vec
     convolveBeams(in, data, beams, bins, kernel, 0, beams);
 }
 
+double beamSolidAngle(double spacing, double aperture, bool beamPattern) {
+    if (!beamPattern) return spacing * 2.0 * std::sin(aperture / 2.0);
+    const double k = lineApertureK(aperture);
+    const double edge = std::asin(std::min(1.0, kPi / k));  // the first nulls, as the field is rendered
+    // Simpson's rule on the smooth b(el)² cos el.
+    constexpr int n = 512;
+    const double h = 2.0 * edge / n;
+    double sum = 0.0;
+    for (int i = 0; i <= n; ++i) {
+        const double el = -edge + i * h, b = linePattern(el, k);
+        sum += (i == 0 || i == n ? 1 : i % 2 ? 4 : 2) * b * b * std::cos(el);
+    }
+    return spacing * sum * h / 3.0;
+}
+
 EchoModel::EchoModel(const AcousticConfig& config, const EchoGeometry& g) : config_(config), geometry_(g) {
     validate(config_);
     alpha_ = config_.absorption ? francoisGarrisonDbPerKm(g.frequency, config_.water) / 1000.0 : 0.0;
@@ -102,6 +117,12 @@ EchoModel::EchoModel(const AcousticConfig& config, const EchoGeometry& g) : conf
                     ? beamKernel(g.beamSpacing, g.beamWidth, config_.sideLobeFloorDb, g.beams)
                     : std::vector<double>{1.0};
     noise_ = config_.noiseFloorDb ? dbToPowerRatio(*config_.noiseFloorDb) : 0.0;
+    // Scatterers of s_v per m³ and sr in a bin's shell r² Ω Δr return
+    // s_v Ω Δr / r² of the source: s_v Ω Δr with the binner's 20 log r.
+    reverb_ = config_.volumeScatteringDb
+                  ? dbToPowerRatio(*config_.volumeScatteringDb) *
+                        beamSolidAngle(g.beamSpacing, g.aperture, config_.beamPattern) * g.binLength
+                  : 0.0;
     bool unity = true;
     for (int k = 0; k < g.bins; ++k) {
         const double r = g.minRange + (k + 0.5) * g.binLength;
@@ -125,6 +146,23 @@ void EchoModel::apply(std::vector<float>& data, const std::vector<float>* speckl
         if (!pool) return stage(0, beams);
         pool->forRanges(size_t(beams), [&](size_t first, size_t end) { stage(int(first), int(end)); });
     };
+    if (reverb_ > 0.0) {
+        // An echo like any other, before the pulse and the side lobes. With
+        // speckle its scatterers are drawn afresh each ping (they drift),
+        // from their own stream: cell i's is its i-th draw.
+        const std::uint64_t key = mixKey(mixKey(geometry_.seed, 0x7265766572ull), ping);
+        const bool drawn = config_.speckle;
+        forBeams([&](int first, int end) {
+            for (int b = first; b < end; ++b) {
+                float* d = data.data() + static_cast<size_t>(b) * bins;
+                for (int k = 0; k < bins; ++k) {
+                    const std::uint64_t i = static_cast<std::uint64_t>(b) * bins + k;
+                    d[k] +=
+                        static_cast<float>(drawn ? -std::log(uniformOf(key + i * kSplitmixGamma)) * reverb_ : reverb_);
+                }
+            }
+        });
+    }
     if (pulse_.size() > 1) forBeams([&](int first, int end) { convolveRange(data, beams, bins, pulse_, first, end); });
     if (beamLeak_.size() > 1) {
         const std::vector<float> in = data;

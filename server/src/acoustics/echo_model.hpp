@@ -21,6 +21,7 @@ struct EchoGeometry {
     double binLength = 1.0;    // m
     double beamSpacing = 0.0;  // rad between beam centres
     double beamWidth = 0.0;    // rad, −3 dB width of each receive beam
+    double aperture = 0.0;     // rad, −3 dB vertical width (with the beam pattern off: the hard cut)
     double frequency = 0.0;    // Hz
     double soundSpeed = 1500.0;
     double gainDb = 0.0;  // user gain
@@ -46,6 +47,10 @@ void convolveRange(std::vector<float>& data, int beams, int bins, const std::vec
 void convolveBeams(const std::vector<float>& in, std::vector<float>& out, int beams, int bins,
                    const std::vector<double>& kernel, int first, int end);
 void convolveBeams(std::vector<float>& data, int beams, int bins, const std::vector<double>& kernel);
+// The solid angle of one beam, sr: `spacing` of azimuth times the vertical
+// aperture's ∫ cos el del, weighted by the two-way pattern b(el)² out to its
+// first nulls when `beamPattern` (MODEL.md, "Reverberation").
+double beamSolidAngle(double spacing, double aperture, bool beamPattern);
 
 class EchoModel {
 public:
@@ -65,6 +70,7 @@ public:
     double twoK() const { return twoK_; }
     const std::vector<double>& pulse() const { return pulse_; }
     const std::vector<double>& beamLeak() const { return beamLeak_; }
+    double volumeReverberation() const { return reverb_; }
 
 private:
     AcousticConfig config_;
@@ -77,6 +83,7 @@ private:
     std::vector<float> gain_;         // per bin: TVG · user gain
     std::vector<float> combined_;     // propagation · gain; empty when all 1
     double noise_ = 0.0;              // mean noise energy per bin; 0 = none
+    double reverb_ = 0.0;             // mean volume reverberation per bin, after the 20 log r gain; 0 = none
 };
 
 }  // namespace sonarsim::acoustics

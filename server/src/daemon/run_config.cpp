@@ -174,15 +174,18 @@ void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path
                 if (k != "order") throw ConfigError(field + "." + k + ": unknown key (expected order)");
                 a.multipathOrder = scalar<int>(w.second, field + ".order");
             }
-        } else if (key == "refraction")
+        } else if (key == "volume_scattering_db")
+            a.volumeScatteringDb = scalar<double>(v, field);
+        else if (key == "refraction")
             a.refraction = scalar<bool>(v, field);
         else if (key == "refraction_max_edge")
             a.refractionMaxEdge = scalar<double>(v, field);
         else
-            throw ConfigError(field +
-                              ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
-                              "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
-                              "gain_noise_db, surface, refraction, refraction_max_edge, multipath)");
+            throw ConfigError(
+                field +
+                ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
+                "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
+                "gain_noise_db, surface, refraction, refraction_max_edge, multipath, volume_scattering_db)");
     }
 }
 

@@ -25,6 +25,7 @@ acoustics::EchoGeometry echoGeometry(const FlsConfig& c) {
     g.binLength = c.binLength();
     g.beamSpacing = c.beamSpacing();
     g.beamWidth = c.beamWidth();
+    g.aperture = c.apertureVertical;
     g.frequency = c.frequency;
     g.soundSpeed = c.soundSpeed;
     g.gainDb = c.gainDb;

@@ -111,3 +111,26 @@ TEST(Multipath, ASideScanOverAFlatSeabedShowsTheSurfaceMultipleAtTheCrossPathsRa
     // Before it the frames are the same bytes.
     for (int j = 0; j < k; ++j) EXPECT_EQ(with.frame.data[j], without.frame.data[j]) << j;
 }
+
+TEST(Reverberation, TheMeanVolumeBackgroundPerBinIsSvOmegaDeltaROverAHundredSpeckledPings) {
+    // Empty water, S_v = −70 dB: each bin's mean energy is s_v Ω Δr
+    // (MODEL.md, "Reverberation"), Ω = Δφ · 2 sin(aperture / 2) for a hard-cut beam.
+    sonar::FlsConfig c = squareFls(30, 16, 200, 1.0, 21.0);  // 10 cm bins
+    c.acoustics.volumeScatteringDb = -70.0;
+    c.acoustics.speckle = true;
+    TempDir dir;
+    const scene::Scene scene = scene::loadSdfWorld(dir.write("w.sdf", world("")), scene::ResourceResolver());
+    sonar::FlsPipeline pipeline(context(), scene, daemon::defaultShaderDir(), c);
+    double sum = 0;
+    std::size_t n = 0;
+    std::vector<float> first;
+    for (int ping = 0; ping < 100; ++ping) {
+        const sonar::SonarFrame f = pipeline.ping(Pose(), ping * 0.1);
+        if (ping == 0) first = f.data;
+        if (ping == 1) EXPECT_NE(f.data, first);  // the volume's speckle changes from ping to ping
+        for (float v : f.data) sum += v;
+        n += f.data.size();
+    }
+    const double expected = 1e-7 * c.beamSpacing() * 2 * std::sin(c.apertureVertical / 2) * c.binLength();
+    EXPECT_NEAR(sum / n / expected, 1.0, 0.05);
+}
