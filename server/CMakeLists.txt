@@ -126,6 +126,8 @@ set_target_properties(sonarsimd-osmesa PROPERTIES ENABLE_EXPORTS ON)
 
 add_executable(sonarsim-bench bench/bench_fls.cpp)
 target_link_libraries(sonarsim-bench PRIVATE sonarsim_egl)
+# The closed forms the refraction sweep shares with the tests.
+target_include_directories(sonarsim-bench PRIVATE ${SONARSIM_ROOT}/tests/support)
 
 add_executable(sonarsim-bench-tcp bench/bench_tcp.cpp)
 target_link_libraries(sonarsim-bench-tcp PRIVATE sonarsim_client CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -40,11 +40,13 @@
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
 #include "heads/ping360/ping360_head.hpp"
+#include "linear_gradient.hpp"
 #include "sonar/fls_pipeline.hpp"
 #include "sonar/forward_looking_sonar.hpp"
 #include "sonar/msis/msis_config.hpp"
 #include "sonar/msis/scan_schedule.hpp"
 #include "sonar/presets.hpp"
+#include "sonar/refraction.hpp"
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
@@ -456,6 +458,159 @@ std::vector<TermCost> timeAcousticTerms(const daemon::RunConfig& rc, gl::Headles
     return out;
 }
 
+// The water column's terms on the demo frame, each over the same frame
+// without it: refraction through a 10 m thermocline from 1520 to 1490 m/s
+// (5 to 15 m deep; the sea surface 15 m above the seabed, the sonar inside
+// the thermocline at 9.8 m), surface multipath, volume reverberation.
+struct WaterTermCost {
+    std::string name;
+    std::size_t triangles;
+    Summary render, binning, total;
+};
+
+acoustics::SoundSpeedProfile thermocline() {
+    return acoustics::SoundSpeedProfile::fromPoints({{0, 1520}, {5, 1520}, {15, 1490}, {100, 1490}}, "thermocline");
+}
+
+std::vector<WaterTermCost> timeWaterTerms(const daemon::RunConfig& rc, gl::HeadlessContext& context, int frames,
+                                          int warmup) {
+    using acoustics::AcousticConfig;
+    const auto layered = [](double maxEdge) {
+        return [maxEdge](AcousticConfig& a) {
+            a.profile = thermocline();
+            a.surfaceZ = 15.0;
+            a.refractionMaxEdge = maxEdge;
+        };
+    };
+    const std::vector<std::pair<std::string, std::function<void(AcousticConfig&)>>> variants{
+        {"straight rays, no surface (the demo)", [](AcousticConfig&) {}},
+        {"uniform profile, refraction on (no warp: nothing runs)",
+         [](AcousticConfig& a) {
+             a.profile = acoustics::SoundSpeedProfile::fromPoints({{0, 1500}, {100, 1500}});
+             a.surfaceZ = 15.0;
+         }},
+        {"thermocline, refraction off",
+         [&](AcousticConfig& a) {
+             layered(2.0)(a);
+             a.refraction = false;
+         }},
+        {"thermocline, refraction on, edges split to 8 m", layered(8.0)},
+        {"thermocline, refraction on, edges split to 4 m (default)", layered(4.0)},
+        {"thermocline, refraction on, edges split to 2 m", layered(2.0)},
+        {"thermocline, refraction on, edges split to 1 m", layered(1.0)},
+        {"surface 15 m up, multipath order 0", [](AcousticConfig& a) { a.surfaceZ = 15.0; }},
+        {"surface 15 m up, multipath order 1",
+         [](AcousticConfig& a) {
+             a.surfaceZ = 15.0;
+             a.multipathOrder = 1;
+         }},
+        {"volume reverberation S_v = -70 dB", [](AcousticConfig& a) { a.volumeScatteringDb = -70.0; }},
+        {"volume reverberation S_v = -70 dB, speckled",
+         [](AcousticConfig& a) {
+             a.volumeScatteringDb = -70.0;
+             a.speckle = true;
+         }},
+        {"speckle alone (the row above, less the volume)", [](AcousticConfig& a) { a.speckle = true; }},
+    };
+    std::vector<WaterTermCost> out;
+    for (const auto& [name, change] : variants) {
+        scene::Scene world = scene::loadSdfWorld(rc.scene, scene::ResourceResolver(rc.resourcePaths));
+        sonar::FlsConfig config = rc.sonars[0].fls;
+        change(config.acoustics);
+        const auto split = sonar::subdivideForRefraction(*world.root, {&config.acoustics});
+        sonar::FlsPipeline pipeline(context, world, rc.shaderDir, config);
+        std::vector<double> render, binning, total;
+        for (const auto& t : timePings(pipeline, rc, frames, warmup)) {
+            render.push_back(t.renderMs + t.readbackMs);
+            binning.push_back(t.binningMs);
+            total.push_back(t.totalMs);
+        }
+        out.push_back({name, split ? split->trianglesAfter : world.triangles, summarise(render), summarise(binning),
+                       summarise(total)});
+    }
+    return out;
+}
+
+// Refraction's error against run time, from the closed form of a linear
+// gradient (tests/support/linear_gradient.hpp): the demo's fan, 5 m deep
+// and pitched 30° down, over a seabed 35 m deep in water whose speed falls
+// 1 m/s per metre from 1520 m/s at the surface. Each beam's first echo
+// against the earliest arrival over its directions; beams whose seabed lies
+// beyond max range are left out.
+struct RefractionAccuracy {
+    std::string setting;
+    std::size_t triangles;
+    double meanErrorM, maxErrorM, medianMs;
+};
+
+std::vector<RefractionAccuracy> refractionSweep(const daemon::RunConfig& rc, gl::HeadlessContext& context, int frames) {
+    const test::LinearGradient water{1520.0, -1.0};
+    const double zs = 5.0, zb = 35.0, pitch = deg2rad(30.0);
+    const fs::path dir = fs::temp_directory_path() / "sonarsim-bench-refraction";
+    const fs::path file =
+        writeWorld(dir, "bed.sdf",
+                   staticModel("bed", "0 0 -35 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>"));
+    std::vector<RefractionAccuracy> out;
+    for (double edge : {0.0, 16.0, 8.0, 4.0, 2.0, 1.0}) {
+        scene::Scene world = scene::loadSdfWorld(file, scene::ResourceResolver());
+        sonar::FlsConfig c = rc.sonars[0].fls;
+        c.acoustics.profile = water.profile(50.0);
+        c.acoustics.surfaceZ = 0.0;
+        c.acoustics.refraction = edge > 0.0;
+        c.acoustics.refractionMaxEdge = edge > 0.0 ? edge : 4.0;
+        c.soundSpeed = water.speed(zs);
+        const auto split = sonar::subdivideForRefraction(*world.root, {&c.acoustics});
+        sonar::FlsPipeline pipeline(context, world, rc.shaderDir, c);
+        const Pose pose(0, 0, -zs, 0, pitch, 0);
+        std::vector<double> ms;
+        sonar::SonarFrame f;
+        for (int i = -3; i < frames; ++i) {
+            sonar::StageTimings t;
+            f = pipeline.ping(pose, 0.1 * i, &t);
+            if (i >= 0) ms.push_back(t.totalMs);
+        }
+        double sum = 0, worst = 0;
+        int counted = 0;
+        const double half = c.beamSpacing() / 2, halfAp = c.apertureVertical / 2;
+        for (std::size_t b = 0; b < f.beams(); ++b) {
+            double expected = 1e9;
+            for (int i = 0; i <= 10; ++i)
+                for (int j = 0; j <= 40; ++j) {
+                    const double az = f.beamAzimuths[b] - half + 2 * half * i / 10, el = -halfAp + 2 * halfAp * j / 40;
+                    if (const auto t = water.timeToDepth(zs, test::worldGrazing(pitch, az, el), zb))
+                        expected = std::min(expected, c.soundSpeed * *t);
+                }
+            if (expected > c.maxRange - 1.0) continue;
+            const float* line = f.data.data() + b * f.bins();
+            const float peak = *std::max_element(line, line + f.bins());
+            std::size_t k = 0;
+            while (k < f.bins() && !(line[k] > 1e-3f * peak)) ++k;
+            const double error = k < f.bins() ? std::abs(f.binRanges[k] - expected) : c.maxRange;
+            sum += error;
+            worst = std::max(worst, error);
+            ++counted;
+        }
+        out.push_back(
+            {edge > 0.0 ? "edges split to " + std::to_string(int(edge)) + " m" : "straight rays (refraction off)",
+             split ? split->trianglesAfter : world.triangles, sum / std::max(1, counted), worst, summarise(ms).median});
+    }
+    fs::remove_all(dir);
+    return out;
+}
+
+// What rebuilding the refraction table costs, which a sonar pays each ping its depth moves by a centimetre.
+Summary timeRefractionTable(double maxRange) {
+    std::vector<double> ms;
+    for (int i = 0; i < 30; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const render::RefractionTable t =
+            sonar::refractionTable(thermocline(), 9.0 + 0.01 * i, 1505.0, 1.2 * maxRange * 1520 / 1490);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        if (t.texels.empty()) std::abort();
+    }
+    return summarise(ms);
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"sonarsim-bench: times the demo FLS pipeline (render, readback, binning, end to end)"};
     int frames = 200, warmup = 10;
@@ -497,6 +652,9 @@ int main(int argc, char** argv) {
         fs::remove_all(terrainDir);
         const std::vector<Accuracy> sweep = accuracySweep(rc, *context, std::max(20, frames / 4));
         const std::vector<TermCost> terms = timeAcousticTerms(rc, *context, std::max(50, frames / 2), warmup);
+        const std::vector<WaterTermCost> water = timeWaterTerms(rc, *context, std::max(50, frames / 2), warmup);
+        const Summary table = timeRefractionTable(rc.sonars[0].fls.maxRange);
+        const std::vector<RefractionAccuracy> bending = refractionSweep(rc, *context, std::max(20, frames / 5));
         const fs::path msisScene = daemon::defaultSceneDir() / "demo_msis" / "world.sdf";
         const scene::Scene msisWorld = scene::loadSdfWorld(msisScene, scene::ResourceResolver(rc.resourcePaths));
         std::vector<Ping360Result> ping360;
@@ -589,6 +747,47 @@ int main(int argc, char** argv) {
             j["acoustic_terms"].push_back({{"terms", t.name},
                                            {"binning_ms", {{"median", t.binning.median}, {"p95", t.binning.p95}}},
                                            {"end_to_end_ms", {{"median", t.total.median}, {"p95", t.total.p95}}}});
+        }
+        md << "\n## Water column terms (demo scene; " << std::max(50, frames / 2)
+           << " frames each)\n\nRefraction through a 10 m thermocline from 1520 to 1490 m/s (5–15 m deep, the sea "
+              "surface 15 m above the seabed: the sonar at 9.8 m, inside it), surface multipath and volume "
+              "reverberation, each over the demo frame. Render includes readback and, with refraction, the "
+              "table's upload. Triangles: after refraction splits them (the demo's seabed is one 400 m square).\n\n"
+           << "| terms | triangles | render median ms | binning median ms | end-to-end median ms | p95 ms | × the demo "
+              "|\n|---|---|---|---|---|---|---|\n";
+        for (const auto& t : water) {
+            char row[320];
+            std::snprintf(row, sizeof row, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.2f |\n", t.name.c_str(),
+                          t.triangles, t.render.median, t.binning.median, t.total.median, t.total.p95,
+                          t.total.median / water.front().total.median);
+            md << row;
+            j["water_terms"].push_back({{"terms", t.name},
+                                        {"triangles", t.triangles},
+                                        {"render_ms", {{"median", t.render.median}}},
+                                        {"binning_ms", {{"median", t.binning.median}}},
+                                        {"end_to_end_ms", {{"median", t.total.median}, {"p95", t.total.p95}}}});
+        }
+        md << "\nRebuilding the refraction table (256 × 512 nodes, the thermocline, the demo's range), which a "
+              "sonar pays on each ping its depth moves by a centimetre or more: median "
+           << table.median << " ms, p95 " << table.p95 << " ms.\n";
+        j["refraction_table_ms"] = {{"median", table.median}, {"p95", table.p95}};
+        md << "\n## Refraction: error against run time (closed form of a linear gradient)\n\nThe demo's fan 5 m "
+              "deep, pitched 30° down, over a seabed 35 m deep; the speed falls 1 m/s per metre from 1520 m/s at "
+              "the surface, whose rays are arcs of circles. Error: |centre of each beam's first bin with echo − "
+              "the earliest arrival c0·t over the beam's directions|, over the beams whose seabed lies within "
+              "range (one bin is "
+           << s.binLength()
+           << " m).\n\n| setting | triangles | mean error m | worst error m | median ms |\n|---|---|---|---|---|\n";
+        for (const auto& a : bending) {
+            char row[200];
+            std::snprintf(row, sizeof row, "| %s | %zu | %.4f | %.4f | %.3f |\n", a.setting.c_str(), a.triangles,
+                          a.meanErrorM, a.maxErrorM, a.medianMs);
+            md << row;
+            j["refraction_error_vs_time"].push_back({{"setting", a.setting},
+                                                     {"triangles", a.triangles},
+                                                     {"mean_error_m", a.meanErrorM},
+                                                     {"worst_error_m", a.maxErrorM},
+                                                     {"median_ms", a.medianMs}});
         }
         md << "\n## Ping360 ping (" << shownPath(msisScene) << ", " << msisWorld.triangles << " triangles)\n\n"
            << "One ping of an emulated Ping360 as the daemon makes it: a single "

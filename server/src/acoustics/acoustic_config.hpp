@@ -36,7 +36,7 @@ struct AcousticConfig {
     std::optional<SoundSpeedProfile> profile;  // water.profile or water.profile_file; unset: one speed everywhere
     std::optional<double> surfaceZ;            // surface.z: the sea surface's world height, m; depths are below it
     bool refraction = true;                    // refraction: rays bend through the profile (a uniform one bends none)
-    double refractionMaxEdge = 2.0;            // refraction_max_edge: m; longer triangle edges are split for the warp
+    double refractionMaxEdge = 4.0;            // refraction_max_edge: m; longer triangle edges are split for the warp
     // Paths that bounce off the sea surface (MODEL.md, "Multipath").
     int multipathOrder = 0;         // multipath.order: surface bounces a path may take, 0 (off) or 1
     double surfaceRoughness = 0.0;  // surface.roughness: RMS wave height σ, m

@@ -27,6 +27,19 @@ double FlsConfig::verticalWeight(double elevation) const {
     return b * b;
 }
 
+namespace {
+// What is drawn through the water: the views and the shader's variant with
+// multipath, the warp with a profile, whose ranges are at the assumed speed.
+bool sameWater(const FlsConfig& a, const FlsConfig& b) {
+    const auto& x = a.acoustics;
+    const auto& y = b.acoustics;
+    const bool sameProfile = x.profile.has_value() == y.profile.has_value() && (!x.profile || *x.profile == *y.profile);
+    return x.multipathOrder == y.multipathOrder && x.refraction == y.refraction && sameProfile &&
+           x.surfaceZ == y.surfaceZ && x.refractionMaxEdge == y.refractionMaxEdge &&
+           (!x.profile || a.soundSpeed == b.soundSpeed);
+}
+}  // namespace
+
 bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
     const auto size = [](const std::optional<RenderSize>& r) {
         return r ? std::pair<int, int>{r->width, r->height} : std::pair<int, int>{-1, -1};
@@ -34,7 +47,7 @@ bool sameGeometry(const FlsConfig& a, const FlsConfig& b) {
     return a.fovHorizontal == b.fovHorizontal && a.apertureVertical == b.apertureVertical && a.beams == b.beams &&
            a.bins == b.bins && a.minRange == b.minRange && a.maxRange == b.maxRange &&
            size(a.renderSize) == size(b.renderSize) && a.views == b.views &&
-           a.acoustics.beamPattern == b.acoustics.beamPattern && a.beamWidth() == b.beamWidth();
+           a.acoustics.beamPattern == b.acoustics.beamPattern && a.beamWidth() == b.beamWidth() && sameWater(a, b);
 }
 
 void validate(const FlsConfig& c) {

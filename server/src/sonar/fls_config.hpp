@@ -90,8 +90,10 @@ struct FlsConfig {
 };
 
 // The same views, beam taps and bins (the beam pattern widens the views and
-// weights the taps): what a new renderer and binner would
-// be built for. Other fields (frequency, gain, output) can change in place.
+// weights the taps), and the same water column, surface and multipath
+// (what the renderer draws, and the warp's assumed speed): what a new
+// renderer and binner would be built for. Other fields (frequency, gain,
+// output) can change in place.
 bool sameGeometry(const FlsConfig& a, const FlsConfig& b);
 
 // Throws ConfigError("<field>: ...") for the first invalid field, as an

@@ -152,7 +152,7 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     if ((speckle || multipath_) && directions_.empty())
         for (const auto& v : views_) directions_.push_back(pixelDirections(v));
     if (speckle && !speckleCells_) speckleCells_.emplace(config_.beams, config_.bins);
-    if (multipath_ && !seed) multipath_->prepare(gbuffers, directions_, sonarPose);
+    if (multipath_ && !seed) multipath_->prepare(gbuffers, directions_, sonarPose, pool_.get());
     const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
     const Surfaces surfaces{materials_.empty() ? nullptr : &laws_};
     const SpeckleField field{nullptr,      sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell,
@@ -182,8 +182,8 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
             partial[w].rejected += s.rejected;
             if (multipath_)
                 for (const SurfaceMultipath::Path& p : multipath_->paths(i))
-                    accumulateWeighted(p.gbuffer, p.weights.data(), taps.data(), taps.data() + taps.size(), bins_,
-                                       surfaces);
+                    accumulatePath(gbuffers[p.gbuffer], p.ranges.data(), p.weights.data(), taps.data(),
+                                   taps.data() + taps.size(), bins_, surfaces);
         }
         if (!seed) bins_.finishBeams(f.data, share.firstBeam, share.endBeam);
         if (speckle) speckleCells_->factorsBeams(speckle_, share.firstBeam, share.endBeam);

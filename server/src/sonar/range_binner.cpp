@@ -209,7 +209,7 @@ std::int64_t floorToInt(double x) {
 template <bool kSpeckle, bool kWeighted>
 BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const PixelTap* last, BinAccumulator& acc,
                      const Surfaces& surfaces, const SpeckleField* field, SpeckleAccumulator* speckle,
-                     const float* weights) {
+                     const float* ranges, const float* weights) {
     BinningStats stats;
     const RangeWindow& w = acc.window();
     const float* px = g.rgba.data();
@@ -232,14 +232,19 @@ BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const Pixe
     for (const PixelTap* t = first; t != last; ++t) {
         const float* p = px + 4 * static_cast<size_t>(t->pixel);
         if (p[3] == 0.0f) continue;
+        float path[4];
+        if constexpr (kWeighted) {
+            // The path's range in place of the rendered one; the rest is the pixel's.
+            if (weights[t->pixel] == 0.0f) continue;  // a path that does not exist for this pixel
+            path[0] = ranges[t->pixel];
+            std::copy(p + 1, p + 4, path + 1);
+            p = path;
+        }
         const float gCol = grad[2 * static_cast<size_t>(t->pixel)];
         const float gRow = grad[2 * static_cast<size_t>(t->pixel) + 1];
         const auto [range, spread, ramp] = tapRange(p, gCol, gRow, *t);
         double patch = surfaces.patchEnergy(p[2], p[1], t->solidAngle);
-        if constexpr (kWeighted) {
-            patch *= weights[t->pixel];
-            if (patch == 0.0) continue;  // a path that does not exist for this pixel
-        }
+        if constexpr (kWeighted) patch *= weights[t->pixel];
         const float energy = static_cast<float>(patch);
         // NaN or infinity in any input poisons this sum.
         if (!std::isfinite(range + spread + energy)) {
@@ -274,13 +279,13 @@ BinningStats binTaps(const render::GBuffer& g, const PixelTap* first, const Pixe
 
 BinningStats accumulate(const render::GBuffer& g, const PixelTap* first, const PixelTap* last, BinAccumulator& acc,
                         const Surfaces& surfaces, const SpeckleField* field, SpeckleAccumulator* speckle) {
-    if (field && speckle) return binTaps<true, false>(g, first, last, acc, surfaces, field, speckle, nullptr);
-    return binTaps<false, false>(g, first, last, acc, surfaces, nullptr, nullptr, nullptr);
+    if (field && speckle) return binTaps<true, false>(g, first, last, acc, surfaces, field, speckle, nullptr, nullptr);
+    return binTaps<false, false>(g, first, last, acc, surfaces, nullptr, nullptr, nullptr, nullptr);
 }
 
-BinningStats accumulateWeighted(const render::GBuffer& g, const float* weights, const PixelTap* first,
-                                const PixelTap* last, BinAccumulator& acc, const Surfaces& surfaces) {
-    return binTaps<false, true>(g, first, last, acc, surfaces, nullptr, nullptr, weights);
+BinningStats accumulatePath(const render::GBuffer& g, const float* ranges, const float* weights, const PixelTap* first,
+                            const PixelTap* last, BinAccumulator& acc, const Surfaces& surfaces) {
+    return binTaps<false, true>(g, first, last, acc, surfaces, nullptr, nullptr, ranges, weights);
 }
 
 BinningStats accumulate(const render::GBuffer& g, const std::vector<PixelTap>& taps, BinAccumulator& acc,

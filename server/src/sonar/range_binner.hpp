@@ -237,10 +237,12 @@ BinningStats accumulate(const render::GBuffer& gbuffer, const std::vector<PixelT
 BinningStats accumulate(const render::GBuffer& gbuffer, const PixelTap* first, const PixelTap* last,
                         BinAccumulator& bins, const Surfaces& surfaces, const SpeckleField* field,
                         SpeckleAccumulator* speckle);
-// The same, each pixel's energy times `weights[pixel]` (a path's share of
-// it: multipath's reflection losses); no speckle cells.
-BinningStats accumulateWeighted(const render::GBuffer& gbuffer, const float* weights, const PixelTap* first,
-                                const PixelTap* last, BinAccumulator& bins, const Surfaces& surfaces);
+// The same along another path than the rendered one (multipath): each
+// pixel's echo at `ranges[pixel]` with `weights[pixel]` of its energy, the
+// rest as rendered; a weight of 0 skips the pixel. No speckle cells.
+BinningStats accumulatePath(const render::GBuffer& gbuffer, const float* ranges, const float* weights,
+                            const PixelTap* first, const PixelTap* last, BinAccumulator& bins,
+                            const Surfaces& surfaces);
 // Adds each tap's sigmoid of the Cerqueira simulator's intensity (α in Np/m) to the cell of its centre range.
 void accumulateCerqueira(const render::GBuffer& gbuffer, const std::vector<PixelTap>& taps, const RangeWindow& window,
                          double alphaNepersPerMetre, MeanAccumulator& means, const Surfaces& surfaces = {});

@@ -17,33 +17,48 @@ std::vector<render::ViewSpec> SurfaceMultipath::withImages(const std::vector<ren
 }
 
 void SurfaceMultipath::prepare(const std::vector<render::GBuffer>& gbuffers,
-                               const std::vector<std::vector<float>>& directions, const Pose& pose) {
+                               const std::vector<std::vector<float>>& directions, const Pose& pose,
+                               parallel::WorkerPool* pool) {
     const std::size_t views = directions.size();
     geometry_.sonarDepth = std::max(0.0, surfaceZ_ - pose.Pos().Z());
     // The world's up in the sonar frame: a direction's up component is its dot with it.
     const Vec3 up = pose.Rot().Inverse().RotateVector(Vec3(0, 0, 1));
     paths_.resize(views);
     for (std::size_t v = 0; v < views; ++v) {
-        paths_[v].resize(3);
         // From the direct view: the cross path; from the mirrored one: ghost and cross.
-        const render::GBuffer* sources[3] = {&gbuffers[v], &gbuffers[views + v], &gbuffers[views + v]};
+        paths_[v].resize(3);
+        const std::size_t sources[3] = {v, views + v, views + v};
+        const std::size_t pixels = static_cast<std::size_t>(gbuffers[v].width) * gbuffers[v].height;
         for (int k = 0; k < 3; ++k) {
-            Path& p = paths_[v][k];
-            p.gbuffer = *sources[k];
-            const std::size_t pixels = static_cast<std::size_t>(p.gbuffer.width) * p.gbuffer.height;
-            p.weights.assign(pixels, 0.0f);
-            const float* d = directions[v].data();
-            for (std::size_t i = 0; i < pixels; ++i) {
-                float* px = &p.gbuffer.rgba[4 * i];
-                if (px[3] == 0.0f) continue;
-                const double u = up.X() * d[3 * i] + up.Y() * d[3 * i + 1] + up.Z() * d[3 * i + 2];
-                const acoustics::ImagePath path = k == 0   ? acoustics::crossFromDirect(px[0], u, geometry_)
-                                                  : k == 1 ? acoustics::ghostFromImage(px[0], u, geometry_)
-                                                           : acoustics::crossFromImage(px[0], u, geometry_);
-                px[0] = static_cast<float>(path.range);
-                p.weights[i] = static_cast<float>(path.weight);
-            }
+            paths_[v][k].gbuffer = sources[k];
+            paths_[v][k].ranges.resize(pixels);
+            paths_[v][k].weights.resize(pixels);
         }
+        const float* d = directions[v].data();
+        const auto share = [&](std::size_t first, std::size_t end) {
+            for (int k = 0; k < 3; ++k) {
+                const float* px = gbuffers[sources[k]].rgba.data();
+                float* ranges = paths_[v][k].ranges.data();
+                float* weights = paths_[v][k].weights.data();
+                for (std::size_t i = first; i < end; ++i) {
+                    if (px[4 * i + 3] == 0.0f) {
+                        weights[i] = 0.0f;
+                        continue;
+                    }
+                    const double u = up.X() * d[3 * i] + up.Y() * d[3 * i + 1] + up.Z() * d[3 * i + 2];
+                    const double r = px[4 * i];
+                    const acoustics::ImagePath path = k == 0   ? acoustics::crossFromDirect(r, u, geometry_)
+                                                      : k == 1 ? acoustics::ghostFromImage(r, u, geometry_)
+                                                               : acoustics::crossFromImage(r, u, geometry_);
+                    ranges[i] = static_cast<float>(path.range);
+                    weights[i] = static_cast<float>(path.weight);
+                }
+            }
+        };
+        if (pool)
+            pool->forRanges(pixels, share);
+        else
+            share(0, pixels);
     }
 }
 

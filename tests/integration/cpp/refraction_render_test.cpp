@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "linear_gradient.hpp"
 #include "render_support.hpp"
 #include "sonar/beam_lut.hpp"
 
@@ -17,50 +18,16 @@ namespace {
 
 constexpr double kTop = 1520.0;  // m/s at the surface
 
-// Linear to `bottom` metres deep, constant below.
-acoustics::SoundSpeedProfile linearProfile(double g, double bottom) {
-    return acoustics::SoundSpeedProfile::fromPoints({{0.0, kTop}, {bottom, kTop + bottom * g}});
-}
-
-// An FLS at `depth` with the water of gradient `g`; the sonar assumes the speed at its depth.
+// An FLS at `depth` in water of gradient `g`; the sonar assumes the speed at its depth.
 sonar::FlsConfig layeredFls(double g, double depth, double fovDeg, double apertureDeg, int beams, int bins,
                             double maxRange) {
     sonar::FlsConfig c = squareFls(fovDeg, beams, bins, 0.5, maxRange);
     c.apertureVertical = deg2rad(apertureDeg);
-    c.acoustics.profile = linearProfile(g, 50.0);
+    c.acoustics.profile = LinearGradient{kTop, g}.profile(50.0);
     c.acoustics.surfaceZ = 0.0;
     c.acoustics.refractionMaxEdge = 1.0;
     c.soundSpeed = kTop + g * depth;
     return c;
-}
-
-// One-way time along the circle from depth zs, launched at grazing angle
-// beta (down), to depth zb below; nothing if the ray turns before it.
-std::optional<double> timeToDepth(double g, double zs, double beta, double zb) {
-    const double cs = kTop + g * zs, cb = kTop + g * zb;
-    const double cosB = std::cos(beta) * cb / cs;  // Snell: cos β / c is kept
-    if (cosB >= 1.0) return std::nullopt;
-    const double betaB = std::acos(cosB);
-    return (std::atanh(std::sin(beta)) - std::atanh(std::sin(betaB))) / g;
-}
-
-// The circle through the sonar S = (0, zs) and a point P = (x, z), depths
-// positive down: launch grazing angle (down) and one-way time.
-struct Arc {
-    double launch, time;
-};
-Arc circleThrough(double g, double zs, double x, double z) {
-    const double z0 = -kTop / g;  // where c would be 0
-    const double xc = (x * x + (z - z0) * (z - z0) - (zs - z0) * (zs - z0)) / (2 * x);
-    const double sg = g > 0 ? 1.0 : -1.0;
-    const double betaS = std::atan2(sg * xc, std::abs(zs - z0));
-    const double betaP = std::atan2(sg * (xc - x), std::abs(z - z0));
-    return {betaS, (std::atanh(std::sin(betaS)) - std::atanh(std::sin(betaP))) / g};
-}
-
-// Grazing angle (down) in the world of the sonar-frame direction (azimuth, elevation) of a sonar pitched down.
-double worldGrazing(double pitch, double azimuth, double elevation) {
-    return std::asin(std::sin(pitch) * std::cos(elevation) * std::cos(azimuth) - std::cos(pitch) * std::sin(elevation));
 }
 
 std::string seabedAt(double z) {
@@ -97,7 +64,8 @@ TEST_P(Gradient, FlatSeabedFirstReturnsFollowTheCircularRays) {
                 const double az = r.frame.beamAzimuths[b] - halfBeam + 2 * halfBeam * i / 20;
                 const double el = -halfAperture + 2 * halfAperture * j / 40;
                 const double beta = worldGrazing(pitch, az, el);
-                if (const auto t = timeToDepth(g, zs, beta, zb)) expected = std::min(expected, c0 * *t);
+                if (const auto t = LinearGradient{kTop, g}.timeToDepth(zs, beta, zb))
+                    expected = std::min(expected, c0 * *t);
                 if (beta > 0) straight = std::min(straight, (zb - zs) / std::sin(beta));
             }
         const int k = firstEchoBin(r.frame, b);
@@ -134,7 +102,7 @@ TEST_P(Gradient, APointTargetAppearsAtItsEigenraysDepth) {
             }
     }
     ASSERT_LT(best, 1e8);
-    const Arc arc = circleThrough(g, zs, x, z);
+    const LinearGradient::Arc arc = LinearGradient{kTop, g}.through(zs, x, z);
     const double c0 = config.soundSpeed;
     const double expected = c0 * arc.time * std::sin(arc.launch);
     EXPECT_NEAR(apparentDepth, expected, 2 * pixel);
@@ -167,7 +135,7 @@ TEST_P(Gradient, AWallEchoesUpToTheShadowEdgeOrTheSurface) {
     const double pixel = sonar::pixelRay(r.views[0], 0, 1).elevation - sonar::pixelRay(r.views[0], 0, 0).elevation;
     const double cs = kTop + g * zs;
     if (g > 0) {
-        const double expected = -circleThrough(g, zs, x, 0.0).launch;
+        const double expected = -LinearGradient{kTop, g}.through(zs, x, 0.0).launch;
         EXPECT_NEAR(highest, expected, 2 * pixel);
         EXPECT_GT(std::abs(expected - std::atan2(zs, x)), 5 * pixel);  // the straight ray's top lies elsewhere
         return;
@@ -178,7 +146,7 @@ TEST_P(Gradient, AWallEchoesUpToTheShadowEdgeOrTheSurface) {
     const double edge = rho - std::sqrt(rho * rho - (x - xg) * (x - xg));
     const double expected = std::acos(cs / kTop);
     const double step = sonar::Refraction::forConfig(config.acoustics, config.soundSpeed, config.maxRange)->step();
-    const double cellSlack = std::abs(-circleThrough(g, zs, x, edge + step).launch - expected);
+    const double cellSlack = std::abs(-LinearGradient{kTop, g}.through(zs, x, edge + step).launch - expected);
     EXPECT_LT(highest, expected + 2 * pixel);
     EXPECT_GT(highest, expected - cellSlack - 2 * pixel);
     EXPECT_GT(expected - std::atan2(zs, x), 5 * (cellSlack + 2 * pixel));  // the straight ray's top lies elsewhere
