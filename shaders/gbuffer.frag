@@ -34,7 +34,7 @@ void main()
 #ifdef REFRACTION
     // Nor does a shadow zone, which no eigenray reaches.
     if (vReached < 0.5) discard;
-    // Drawn where the sonar sees it, the surface is met by the bent ray.
+    // Drawn where the sonar sees it, the scatterer is met by the bent ray.
     vec3 ray = normalize(vRay);
 #else
     vec3 ray = vEye / range;

@@ -27,7 +27,7 @@ uniform float sonarDepth;    // m below the surface
 #ifdef REFRACTION
 uniform sampler2D refractionTable;
 uniform vec3 refractionGrid;  // (node step m, first row's depth m, sonar depth m)
-out vec3 vRay;                // the ray's direction of travel where it meets the surface
+out vec3 vRay;                // the bent ray's direction of travel where it meets the scatterer
 out float vReached;           // 1, or 0 in a shadow zone
 
 // Bilinear between nodes, in full float (a texture unit's filter weights have 8 bits).
