@@ -47,6 +47,7 @@
 #include "sonar/msis/scan_schedule.hpp"
 #include "sonar/presets.hpp"
 #include "sonar/refraction.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace sonarsim;
@@ -582,10 +583,8 @@ std::vector<RefractionAccuracy> refractionSweep(const daemon::RunConfig& rc, gl:
                 }
             if (expected > c.maxRange - 1.0) continue;
             const float* line = f.data.data() + b * f.bins();
-            const float peak = *std::max_element(line, line + f.bins());
-            std::size_t k = 0;
-            while (k < f.bins() && !(line[k] > 1e-3f * peak)) ++k;
-            const double error = k < f.bins() ? std::abs(f.binRanges[k] - expected) : c.maxRange;
+            const int k = test::firstBinAbove(f, b, 1e-3f * *std::max_element(line, line + f.bins()));
+            const double error = k >= 0 ? std::abs(f.binRanges[k] - expected) : c.maxRange;
             sum += error;
             worst = std::max(worst, error);
             ++counted;

@@ -15,6 +15,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/sdf_world.hpp"
 #include "sonar/fls_config.hpp"
+#include "sonar/sonar_frame.hpp"
 
 namespace sonarsim::test {
 
@@ -134,6 +135,13 @@ inline sonar::FlsConfig squareFls(double fieldDeg, int beams, int bins, double m
     c.minRange = minRange;
     c.maxRange = maxRange;
     return c;
+}
+
+// The first bin of `beam` whose value exceeds `floor`, or -1.
+inline int firstBinAbove(const sonar::SonarFrame& f, std::size_t beam, float floor) {
+    for (std::size_t k = 0; k < f.bins(); ++k)
+        if (f.data[beam * f.bins() + k] > floor) return static_cast<int>(k);
+    return -1;
 }
 
 }  // namespace sonarsim::test

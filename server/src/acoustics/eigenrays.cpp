@@ -18,7 +18,8 @@ double sine(double p, double c) { return std::sqrt(std::max(0.0, 1.0 - p * p * c
 
 // A ray's crossing of one grid row.
 struct Crossing {
-    int ray = 0;
+    int row = 0, branch = 0;  // the row crossed, and the turns the ray had taken
+    int ray = 0;              // its place in the fan
     double x = 0.0, time = 0.0, launch = 0.0, arrival = 0.0;
 };
 
@@ -41,9 +42,8 @@ namespace {
 // turns and whether it reached the surface. Two neighbouring rays that end
 // alike bound a patch of the grid reached in between.
 struct RayPath {
-    double beta = 0.0;                      // grazing angle at launch, positive down
-    std::vector<std::pair<int, int>> rows;  // (row, branch) of each crossing, in order
-    std::vector<Crossing> crossings;
+    double beta = 0.0;                // grazing angle at launch, positive down
+    std::vector<Crossing> crossings;  // in order along the ray
     int turns = 0;
     bool surfaced = false;
     int rowsBeforeTurn = -1;  // rows crossed before the first turn (-1: no turn)
@@ -88,7 +88,7 @@ public:
                 t += s.dt;
                 z = zt;
                 dir = -dir;
-                if (r.turns++ == 0) r.rowsBeforeTurn = static_cast<int>(r.rows.size());
+                if (r.turns++ == 0) r.rowsBeforeTurn = static_cast<int>(r.crossings.size());
                 continue;
             }
             const RayStep s = layerStep(p, c1, c2, target - z);
@@ -97,8 +97,8 @@ public:
             z = target;
             const double row = (z - zTop) / step;
             if (std::abs(row - std::round(row)) < 1e-9 && row > -0.5 && row < spec_.rows - 0.5) {
-                r.rows.emplace_back(static_cast<int>(std::lround(row)), r.turns);
-                r.crossings.push_back({0, x, t, -beta, -dir * std::acos(std::min(1.0, p * c2))});
+                r.crossings.push_back({static_cast<int>(std::lround(row)), r.turns, 0, x, t, -beta,
+                                       -dir * std::acos(std::min(1.0, p * c2))});
             }
             if (x > 1.25 * xMax_ + step) break;  // past the grid, with room for the rays that turn back into it
             if (z <= 0.0) {                      // at the surface: what follows is multipath
@@ -171,13 +171,11 @@ EigenrayGrid traceEigenrays(const SoundSpeedProfile& profile, const EigenrayGrid
     // crossings[row][branch], each list in launch order
     std::vector<std::vector<std::vector<Crossing>>> crossings(static_cast<std::size_t>(spec.rows));
     for (std::size_t i = 0; i < fan.size(); ++i)
-        for (std::size_t k = 0; k < fan[i].rows.size(); ++k) {
-            const auto [row, branch] = fan[i].rows[k];
-            auto& branches = crossings[static_cast<std::size_t>(row)];
-            if (branches.size() <= static_cast<std::size_t>(branch)) branches.resize(branch + 1);
-            Crossing c = fan[i].crossings[k];
+        for (Crossing c : fan[i].crossings) {
+            auto& branches = crossings[static_cast<std::size_t>(c.row)];
+            if (branches.size() <= static_cast<std::size_t>(c.branch)) branches.resize(c.branch + 1);
             c.ray = static_cast<int>(i);
-            branches[branch].push_back(c);
+            branches[c.branch].push_back(c);
         }
 
     EigenrayGrid grid;
@@ -208,18 +206,18 @@ EigenrayGrid traceEigenrays(const SoundSpeedProfile& profile, const EigenrayGrid
     // It is filled from the two crossings, where nothing else reached, the
     // narrowest fold first: its ray is the nearest to the one that just grazes the row.
     struct Fold {
-        int row;
         const Crossing *a, *b;
     };
     std::vector<Fold> folds;
     for (const RayPath& r : fan)
-        for (std::size_t k = 1; k < r.rows.size(); ++k)
-            if (r.rows[k].first == r.rows[k - 1].first && r.rows[k].second == r.rows[k - 1].second + 1)
-                folds.push_back({r.rows[k].first, &r.crossings[k - 1], &r.crossings[k]});
+        for (std::size_t k = 1; k < r.crossings.size(); ++k) {
+            const Crossing &a = r.crossings[k - 1], &b = r.crossings[k];
+            if (a.row == b.row && b.branch == a.branch + 1) folds.push_back({&a, &b});
+        }
     std::stable_sort(folds.begin(), folds.end(), [](const Fold& p, const Fold& q) {
         return std::abs(p.b->x - p.a->x) < std::abs(q.b->x - q.a->x);
     });
-    for (const Fold& f : folds) fill(f.row, *f.a, *f.b, true);
+    for (const Fold& f : folds) fill(f.a->row, *f.a, *f.b, true);
     return grid;
 }
 

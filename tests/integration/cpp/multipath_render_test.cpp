@@ -26,12 +26,6 @@ double energyIn(const sonar::SonarFrame& f, double r0, double r1) {
     return e;
 }
 
-int firstLitBin(const sonar::SonarFrame& f, std::size_t beam, double floor = 0.0) {
-    for (std::size_t k = 0; k < f.bins(); ++k)
-        if (f.data[beam * f.bins() + k] > floor) return int(k);
-    return -1;
-}
-
 }  // namespace
 
 TEST(Multipath, APointTargetUnderTheSurfaceHasItsGhostAndCrossPathsWhereTheImageSays) {
@@ -102,10 +96,10 @@ TEST(Multipath, ASideScanOverAFlatSeabedShowsTheSurfaceMultipleAtTheCrossPathsRa
         renderWorld(sdf, sonar::channelConfig(s, off), sonar::channelPose(pose, s, sonar::SssChannel::Starboard));
     const double rd = 10 / std::sin(deg2rad(45)), rm = std::hypot(10.0, 14.0);
     const double bin = s.binLength();
-    EXPECT_NEAR(with.frame.binRanges[firstLitBin(without.frame, 0)], rd, bin);
+    EXPECT_NEAR(with.frame.binRanges[firstBinAbove(without.frame, 0, 0.0f)], rd, bin);
     sonar::SonarFrame extra = with.frame;
     for (std::size_t k = 0; k < extra.data.size(); ++k) extra.data[k] -= without.frame.data[k];
-    const int k = firstLitBin(extra, 0, 1e-9f);
+    const int k = firstBinAbove(extra, 0, 1e-9f);
     ASSERT_GE(k, 0);
     EXPECT_NEAR(extra.binRanges[k], 0.5 * (rd + rm), bin);
     // Before it the frames are the same bytes.

@@ -35,15 +35,6 @@ std::string seabedAt(double z) {
                  "<plane><normal>0 0 1</normal><size>300 300</size></plane>", 0.5);
 }
 
-// The first bin of a beam with echo, or -1.
-int firstEchoBin(const sonar::SonarFrame& f, std::size_t beam) {
-    const float* line = f.data.data() + beam * f.bins();
-    const float peak = *std::max_element(line, line + f.bins());
-    for (std::size_t k = 0; k < f.bins(); ++k)
-        if (line[k] > 1e-3f * peak) return static_cast<int>(k);
-    return -1;
-}
-
 class Gradient : public ::testing::TestWithParam<double> {};
 
 }  // namespace
@@ -68,7 +59,8 @@ TEST_P(Gradient, FlatSeabedFirstReturnsFollowTheCircularRays) {
                     expected = std::min(expected, c0 * *t);
                 if (beta > 0) straight = std::min(straight, (zb - zs) / std::sin(beta));
             }
-        const int k = firstEchoBin(r.frame, b);
+        const float* line = r.frame.data.data() + b * r.frame.bins();
+        const int k = firstBinAbove(r.frame, b, 1e-3f * *std::max_element(line, line + r.frame.bins()));
         ASSERT_GE(k, 0) << b;
         EXPECT_NEAR(r.frame.binRanges[k], expected, bin) << "beam " << b;
         largestShift = std::max(largestShift, std::abs(expected - straight));
