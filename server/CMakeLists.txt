@@ -56,7 +56,8 @@ add_library(sonarsim_core STATIC
   src/sonar/sonar_spec.cpp
   src/sonar/fls_pipeline.cpp
   src/sonar/refraction.cpp
-  src/sonar/surface_multipath.cpp
+  src/sonar/multipath.cpp
+  src/sonar/sea_surface_echo.cpp
   src/sonar/field_table.cpp
   src/sonar/sonar_kind.cpp
   src/sonar/sonar_kinds.cpp
@@ -70,6 +71,7 @@ add_library(sonarsim_core STATIC
   src/acoustics/sound_speed_profile.cpp
   src/acoustics/eigenrays.cpp
   src/acoustics/image_source.cpp
+  src/acoustics/surface_backscatter.cpp
   src/acoustics/beam_pattern.cpp
   src/acoustics/propagation.cpp
   src/acoustics/speckle.cpp

@@ -13,7 +13,7 @@ uniform vec2 pixelStep;
 
 in vec3 vEye;
 in vec3 vNormal;
-#if defined(REFRACTION) || defined(MIRROR)
+#if defined(REFRACTION) || defined(IMAGES)
 in float vDepth;
 #endif
 #ifdef REFRACTION
@@ -27,7 +27,7 @@ out vec2 rangeGradient;
 void main()
 {
     float range = length(vEye);
-#if defined(REFRACTION) || defined(MIRROR)
+#if defined(REFRACTION) || defined(IMAGES)
     // Nothing above the sea surface echoes, nor hides what lies behind it.
     if (vDepth < 0.0) discard;
 #endif

@@ -6,22 +6,25 @@
 // at its true azimuth, its eigenray's launch elevation, and the range c0·t of
 // its travel time. The eye sits at the sonar, so eye space is centred there.
 //
-// MIRROR (defined for a sonar with surface multipath): a view whose
-// `mirrored` is 1 draws the scene reflected in the sea surface, the image
-// sources of the paths that bounce off it (MODEL.md, "Multipath").
+// IMAGES (defined for a sonar with multipath): views may draw the scene
+// through an image (render/view_spec.hpp, VerticalImage), mirrored in the
+// sea surface or shifted, the image sources of paths that bounce off the
+// surface and the seabed (MODEL.md, "Multipath"). The image is in the view
+// matrix; this stage recovers each point's true depth, to drop what lies
+// above the surface.
 #version 130
 
 out vec3 vEye;
 out vec3 vNormal;
 
-#if defined(REFRACTION) || defined(MIRROR)
+#if defined(REFRACTION) || defined(IMAGES)
 uniform vec3 upInEye;  // the world's up, in this view's eye coordinates
 out float vDepth;      // true depth below the sea surface, m
 #endif
 
-#ifdef MIRROR
-uniform float mirrored;      // 1: this view draws the scene's image in the surface
-uniform float sonarDepth;    // m below the surface
+#ifdef IMAGES
+uniform float sonarDepth;  // m below the surface
+uniform vec2 imageDepth;   // a point drawn at depth d lies truly at depth x·d + y
 #endif
 
 #ifdef REFRACTION
@@ -49,13 +52,8 @@ void main()
 {
     vec4 eye = gl_ModelViewMatrix * gl_Vertex;
     vNormal = gl_NormalMatrix * gl_Normal;
-#ifdef MIRROR
-    vDepth = sonarDepth - dot(eye.xyz, upInEye);
-    if (mirrored > 0.5) {
-        // The surface is the plane dot(eye, up) = sonarDepth.
-        eye.xyz -= 2.0 * (dot(eye.xyz, upInEye) - sonarDepth) * upInEye;
-        vNormal -= 2.0 * dot(vNormal, upInEye) * upInEye;
-    }
+#ifdef IMAGES
+    vDepth = imageDepth.x * (sonarDepth - dot(eye.xyz, upInEye)) + imageDepth.y;
 #endif
 #ifdef REFRACTION
     float height = dot(eye.xyz, upInEye);

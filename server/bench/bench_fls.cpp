@@ -36,6 +36,7 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include "acoustics/material.hpp"
 #include "bench_support.hpp"
 #include "daemon/install_paths.hpp"
 #include "daemon/run_config.hpp"
@@ -505,6 +506,19 @@ std::vector<WaterTermCost> timeWaterTerms(const daemon::RunConfig& rc, gl::Headl
              a.surfaceZ = 15.0;
              a.multipathOrder = 1;
          }},
+        {"surface 15 m up, sand seabed, multipath order 2",
+         [](AcousticConfig& a) {
+             a.surfaceZ = 15.0;
+             a.multipathOrder = 2;
+             const auto& m = acoustics::builtinMaterials();
+             const auto sand = std::find_if(m.begin(), m.end(), [](const auto& x) { return x.name == "sand"; });
+             a.seabed = AcousticConfig::SeabedPlane{0.0, "sand", *sand->density, *sand->soundSpeed, 0.0};
+         }},
+        {"surface 15 m up, its own echo (wind 5 m/s)",
+         [](AcousticConfig& a) {
+             a.surfaceZ = 15.0;
+             a.surfaceWindSpeed = 5.0;
+         }},
         {"volume reverberation S_v = -70 dB", [](AcousticConfig& a) { a.volumeScatteringDb = -70.0; }},
         {"volume reverberation S_v = -70 dB, speckled",
          [](AcousticConfig& a) {
@@ -749,7 +763,8 @@ int main(int argc, char** argv) {
         }
         md << "\n## Water column terms (demo scene; " << std::max(50, frames / 2)
            << " frames each)\n\nRefraction through a 10 m thermocline from 1520 to 1490 m/s (5–15 m deep, the sea "
-              "surface 15 m above the seabed: the sonar at 9.8 m, inside it), surface multipath and volume "
+              "surface 15 m above the seabed: the sonar at 9.8 m, inside it), multipath off the surface and the "
+              "seabed, the surface's echo, and volume "
               "reverberation, each over the demo frame. Render includes readback and, with refraction, the "
               "table's upload. Triangles: after refraction splits them (the demo's seabed is one 400 m square).\n\n"
            << "| terms | triangles | render median ms | binning median ms | end-to-end median ms | p95 ms | × the demo "

@@ -38,11 +38,33 @@ void validate(const AcousticConfig& c) {
     within("surface.roughness", c.surfaceRoughness, 0.0, 10.0, " m");
     // The ocean's measured S_v spans about −100 to −40 dB (Urick §8.2); the bounds leave margin.
     if (c.volumeScatteringDb) within("volume_scattering_db", *c.volumeScatteringDb, -150.0, -20.0, " dB");
-    if (c.multipathOrder < 0 || c.multipathOrder > 1)
-        throw std::invalid_argument("multipath.order: must be 0 (off) or 1 (one surface bounce), got " +
-                                    std::to_string(c.multipathOrder));
+    if (c.multipathOrder < 0 || c.multipathOrder > 2)
+        throw std::invalid_argument(
+            "multipath.order: must be 0 (off), 1 (the surface) or 2 (also the seabed, then the surface), got " +
+            std::to_string(c.multipathOrder));
     if (c.multipathOrder > 0 && !c.surfaceZ)
         throw std::invalid_argument("multipath.order: paths bounce off the sea surface; give surface: {z: ...}");
+    // Chapman and Harris fitted winds up to about 30 knots; 30 m/s leaves margin.
+    if (c.surfaceWindSpeed) {
+        within("surface.wind_speed", *c.surfaceWindSpeed, 0.1, 30.0, " m/s");
+        if (!c.surfaceZ) throw std::invalid_argument("surface.wind_speed: the surface's echo needs its z");
+        if (c.profile && c.refraction && !c.profile->isoSpeed())
+            throw std::invalid_argument(
+                "surface.wind_speed: the surface's echo is not supported through a layered profile yet; set "
+                "refraction: false");
+    }
+    if (c.multipathOrder == 2 && !c.seabed)
+        throw std::invalid_argument("multipath.order: 2 bounces off the seabed too; give seabed: {z: ...}");
+    if (c.seabed) {
+        if (!std::isfinite(c.seabed->z)) throw std::invalid_argument("seabed.z: must be finite");
+        if (c.surfaceZ && !(c.seabed->z < *c.surfaceZ))
+            throw std::invalid_argument("seabed.z: must be below surface.z (" + std::to_string(*c.surfaceZ) +
+                                        "), got " + std::to_string(c.seabed->z));
+        within("seabed.roughness", c.seabed->roughness, 0.0, 10.0, " m");
+        if (!(c.seabed->density > 0.0 && c.seabed->soundSpeed > 0.0))
+            throw std::invalid_argument("seabed.material: '" + c.seabed->material +
+                                        "' needs density and sound_speed (its reflection coefficient)");
+    }
     // Image sources hold for straight rays; a bent ray's bounce is not a mirror image.
     if (c.multipathOrder > 0 && c.profile && c.refraction && !c.profile->isoSpeed())
         throw std::invalid_argument(

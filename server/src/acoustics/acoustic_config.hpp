@@ -37,9 +37,21 @@ struct AcousticConfig {
     std::optional<double> surfaceZ;            // surface.z: the sea surface's world height, m; depths are below it
     bool refraction = true;                    // refraction: rays bend through the profile (a uniform one bends none)
     double refractionMaxEdge = 4.0;            // refraction_max_edge: m; longer triangle edges are split for the warp
-    // Paths that bounce off the sea surface (MODEL.md, "Multipath").
-    int multipathOrder = 0;         // multipath.order: surface bounces a path may take, 0 (off) or 1
+    // Paths that bounce off the sea surface and the seabed (MODEL.md, "Multipath").
+    // multipath.order: bounces a leg may take: 0 (off), 1 (the surface), 2 (also the seabed, then the surface)
+    int multipathOrder = 0;
     double surfaceRoughness = 0.0;  // surface.roughness: RMS wave height σ, m
+    // surface.wind_speed: m/s; the surface's own echo (Chapman–Harris, MODEL.md "Reverberation"); unset = none
+    std::optional<double> surfaceWindSpeed;
+    // seabed: the flat seabed that order-2 legs bounce off.
+    struct SeabedPlane {
+        double z = 0.0;                 // seabed.z: its world height, m, below surface.z
+        std::string material = "sand";  // seabed.material: a material with density and sound_speed
+        double density = 0.0;           // kg/m³ and m/s, the material's, filled in from its name
+        double soundSpeed = 0.0;
+        double roughness = 0.0;  // seabed.roughness: RMS height σ, m
+    };
+    std::optional<SeabedPlane> seabed;
     // volume_scattering_db: S_v, dB re 1 m⁻¹ (per m³ and steradian); unset = no volume reverberation
     std::optional<double> volumeScatteringDb;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sonarsim::acoustics {
 
@@ -11,36 +12,73 @@ double surfaceReflection(double frequency, double soundSpeed, double roughness, 
     return std::exp(-2.0 * g * g);
 }
 
+double rayleighReflection(double densityRatio, double speedRatio, double sinGrazing) {
+    const double cos2 = 1.0 - sinGrazing * sinGrazing;
+    const double root2 = 1.0 / (speedRatio * speedRatio) - cos2;
+    if (root2 <= 0.0) return 1.0;
+    const double a = densityRatio * sinGrazing, b = std::sqrt(root2);
+    return std::abs((a - b) / (a + b));
+}
+
 namespace {
-// With the sonar d_s and the scatterer d_p below the surface, the image
-// lies d_p above it: r'² − r² = (d_p + d_s)² − (d_p − d_s)² = 4 d_p d_s.
-// The reflected leg meets the surface at the grazing angle of the line
-// from the sonar to the image: sin θ = (d_p + d_s) / r'.
-double energyPerBounce(const SurfaceGeometry& s, double sinGrazing) {
-    const double r = surfaceReflection(s.frequency, s.soundSpeed, s.roughness, sinGrazing);
-    return r * r;
+double seabedDepth(const Waveguide& w) {
+    if (!w.seabed) throw std::logic_error("a seabed-surface leg needs the seabed");
+    return w.seabed->depth;
 }
 }  // namespace
 
-ImagePath crossFromDirect(double range, double up, const SurfaceGeometry& s) {
-    const double dp = s.sonarDepth - range * up;
-    if (dp < 0.0) return {};
-    const double image = std::sqrt(range * range + 4.0 * dp * s.sonarDepth);
-    return {0.5 * (range + image), energyPerBounce(s, (dp + s.sonarDepth) / image)};
+double imageDepth(Image image, double depth, const Waveguide& w) {
+    switch (image) {
+        case Image::Direct:
+            return depth;
+        case Image::Surface:
+            return -depth;
+        case Image::SeabedSurface:
+            return depth + 2.0 * seabedDepth(w);
+    }
+    return depth;
 }
 
-ImagePath ghostFromImage(double imageRange, double up, const SurfaceGeometry& s) {
-    const double dp = imageRange * up - s.sonarDepth;
-    if (dp < 0.0) return {};
-    const double e = energyPerBounce(s, up);
-    return {imageRange, e * e};
+double scattererDepth(Image image, double depthOfImage, const Waveguide& w) {
+    switch (image) {
+        case Image::Direct:
+            return depthOfImage;
+        case Image::Surface:
+            return -depthOfImage;
+        case Image::SeabedSurface:
+            return depthOfImage - 2.0 * seabedDepth(w);
+    }
+    return depthOfImage;
 }
 
-ImagePath crossFromImage(double imageRange, double up, const SurfaceGeometry& s) {
-    const double dp = imageRange * up - s.sonarDepth;
-    if (dp < 0.0) return {};
-    const double direct = std::sqrt(std::max(0.0, imageRange * imageRange - 4.0 * dp * s.sonarDepth));
-    return {0.5 * (direct + imageRange), energyPerBounce(s, up)};
+double legEnergy(Image image, double sinGrazing, const Waveguide& w) {
+    if (image == Image::Direct) return 1.0;
+    const double rs = surfaceReflection(w.frequency, w.soundSpeed, w.surfaceRoughness, sinGrazing);
+    double e = rs * rs;
+    if (image == Image::SeabedSurface) {
+        const Seabed& b = *w.seabed;
+        const double rb = rayleighReflection(b.densityRatio, b.speedRatio, sinGrazing) *
+                          surfaceReflection(w.frequency, w.soundSpeed, b.roughness, sinGrazing);
+        e *= rb * rb;
+    }
+    return e;
+}
+
+ImagePath imagePath(Image out, Image back, double range, double up, const Waveguide& w) {
+    const double rise = range * up;  // the image's height above the sonar
+    const double depth = scattererDepth(back, w.sonarDepth - rise, w);
+    if (depth < 0.0) return {};  // above the surface: no path at all
+    const double drop = imageDepth(out, depth, w) - w.sonarDepth;
+    const double level2 = std::max(0.0, range * range - rise * rise);
+    const double outRange = std::sqrt(level2 + drop * drop);
+    if (!(outRange > 0.0)) return {};
+    const double mean = 0.5 * (range + outRange);
+    // The receiving view's echo has spread over its own leg both ways and
+    // had the gain at its range: the out leg spreads instead, and the gain
+    // is the path's, so (mean / out)² more (MODEL.md, "Multipath").
+    const double spreading = (mean / outRange) * (mean / outRange);
+    const double weight = legEnergy(back, std::abs(up), w) * legEnergy(out, std::abs(drop) / outRange, w) * spreading;
+    return {mean, weight};
 }
 
 }  // namespace sonarsim::acoustics

@@ -157,15 +157,32 @@ void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path
         else if (key == "gain_noise_db")
             a.gainNoiseDb = scalar<double>(v, field);
         else if (key == "surface") {
-            if (!v.IsMap()) throw ConfigError(field + ": expected {z, roughness}");
+            if (!v.IsMap()) throw ConfigError(field + ": expected {z, roughness, wind_speed}");
             for (const auto& w : v) {
                 const auto k = w.first.as<std::string>();
                 if (k == "z")
                     a.surfaceZ = scalar<double>(w.second, field + ".z");
                 else if (k == "roughness")
                     a.surfaceRoughness = scalar<double>(w.second, field + ".roughness");
+                else if (k == "wind_speed")
+                    a.surfaceWindSpeed = scalar<double>(w.second, field + ".wind_speed");
                 else
-                    throw ConfigError(field + "." + k + ": unknown key (expected z, roughness)");
+                    throw ConfigError(field + "." + k + ": unknown key (expected z, roughness, wind_speed)");
+            }
+        } else if (key == "seabed") {
+            if (!v.IsMap()) throw ConfigError(field + ": expected {z, material, roughness}");
+            auto& b = a.seabed.emplace();
+            if (!v["z"]) throw ConfigError(field + ": needs z, the seabed's world height");
+            for (const auto& w : v) {
+                const auto k = w.first.as<std::string>();
+                if (k == "z")
+                    b.z = scalar<double>(w.second, field + ".z");
+                else if (k == "material")
+                    b.material = text(w.second, field + ".material");
+                else if (k == "roughness")
+                    b.roughness = scalar<double>(w.second, field + ".roughness");
+                else
+                    throw ConfigError(field + "." + k + ": unknown key (expected z, material, roughness)");
             }
         } else if (key == "multipath") {
             if (!v.IsMap()) throw ConfigError(field + ": expected {order}");
@@ -185,7 +202,7 @@ void readAcoustics(const YAML::Node& node, const std::string& at, const fs::path
                 field +
                 ": unknown key (expected law, absorption, water, tvg, beam_pattern, "
                 "side_lobe_floor_db, pulse_length, speckle, speckle_cell, noise_floor_db, "
-                "gain_noise_db, surface, refraction, refraction_max_edge, multipath, volume_scattering_db)");
+                "gain_noise_db, surface, seabed, refraction, refraction_max_edge, multipath, volume_scattering_db)");
     }
 }
 
@@ -363,6 +380,27 @@ void validateHead(const HeadSpec& h, const std::string& at, bool allowRemote) {
     if (!isFinite(h.mount)) throw ConfigError(at + ".mount: must be finite (got NaN or infinity)");
 }
 
+// A seabed names its material; once every material is known, its density
+// and sound speed are copied in.
+void resolveSeabeds(RunConfig& c) {
+    for (std::size_t i = 0; i < c.sonars.size(); ++i) {
+        auto& seabed = c.sonars[i].fls.acoustics.seabed;
+        if (!seabed) continue;
+        const auto it = std::find_if(c.materials.begin(), c.materials.end(),
+                                     [&](const auto& m) { return m.name == seabed->material; });
+        const std::string at = "sonars[" + std::to_string(i) + "].acoustics.seabed.material";
+        if (it == c.materials.end()) {
+            std::string names;
+            for (const auto& m : c.materials) names += (names.empty() ? "" : ", ") + m.name;
+            throw ConfigError(at + ": unknown material '" + seabed->material + "' (known: " + names + ")");
+        }
+        if (!it->density)
+            throw ConfigError(at + ": '" + it->name + "' has no density and sound_speed, which its reflection needs");
+        seabed->density = *it->density;
+        seabed->soundSpeed = *it->soundSpeed;
+    }
+}
+
 }  // namespace
 
 void loadConfigFile(const fs::path& file, RunConfig& c) {
@@ -425,6 +463,7 @@ void loadConfigFile(const fs::path& file, RunConfig& c) {
                                   ": unknown key (expected scene, resource_path, gl, vehicle_pose, sonars, "
                                   "heads, materials, listen, allow_remote, client_queue, token_file)");
         }
+        resolveSeabeds(c);
     } catch (const ConfigError& e) {
         throw ConfigError(file.string() + ": " + e.what());
     } catch (const YAML::Exception& e) {

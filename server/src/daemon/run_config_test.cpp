@@ -285,6 +285,60 @@ TEST(RunConfig, ABadProfileIsAConfigErrorNamingItsLine) {
               "sonars[0].acoustics.refraction_max_edge: must be within [0.05, 100] m, got 0");
 }
 
+TEST(RunConfig, ASeabedTakesItsReflectionFromANamedMaterial) {
+    test::TempDir dir;
+    daemon::RunConfig c;
+    daemon::loadConfigFile(dir.write("s.yaml", R"(
+scene: x.sdf
+sonars:
+  - name: a
+    acoustics:
+      surface: {z: 0, wind_speed: 7.5}
+      seabed: {z: -30, material: silt, roughness: 0.02}
+      multipath: {order: 2}
+  - {name: b, acoustics: {surface: {z: 0}, seabed: {z: -30, material: hull}, multipath: {order: 1}}}
+materials: {hull: {density: 7850, sound_speed: 5960}}
+)"),
+                           c);
+    const auto& b = *c.sonars[0].fls.acoustics.seabed;
+    EXPECT_EQ(b.z, -30.0);
+    EXPECT_EQ(b.material, "silt");
+    EXPECT_EQ(b.density, 1700.0);  // the built-in silt's
+    EXPECT_EQ(b.soundSpeed, 1575.0);
+    EXPECT_EQ(b.roughness, 0.02);
+    EXPECT_EQ(c.sonars[0].fls.acoustics.multipathOrder, 2);
+    EXPECT_EQ(c.sonars[0].fls.acoustics.surfaceWindSpeed, 7.5);
+    // A material the config adds after the sonars is found too.
+    EXPECT_EQ(c.sonars[1].fls.acoustics.seabed->density, 7850.0);
+    EXPECT_NO_THROW(daemon::validate(c));
+}
+
+TEST(RunConfig, ABadSeabedIsAConfigErrorNamingTheProblem) {
+    const std::string unknown = yamlError("sonars: [{acoustics: {seabed: {z: -9, material: cheese}}}]\n");
+    EXPECT_EQ(unknown.rfind("FILE: sonars[0].acoustics.seabed.material: unknown material 'cheese' (known: sand, ", 0),
+              0u)
+        << unknown;
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {seabed: {z: -9, material: foam}}}]\nmaterials: {foam: {lambert_mu: "
+                        "0.01}}\n"),
+              "FILE: sonars[0].acoustics.seabed.material: 'foam' has no density and sound_speed, which its "
+              "reflection needs");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {seabed: {material: sand}}}]\n"),
+              "FILE: sonars[0].acoustics.seabed: needs z, the seabed's world height");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {seabed: {z: -9, depth: 3}}}]\n"),
+              "FILE: sonars[0].acoustics.seabed.depth: unknown key (expected z, material, roughness)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {surface: {z: 0}, multipath: {order: 2}}}]\n"),
+              "sonars[0].acoustics.multipath.order: 2 bounces off the seabed too; give seabed: {z: ...}");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {surface: {z: 0}, seabed: {z: 5}}}]\n"),
+              "sonars[0].acoustics.seabed.z: must be below surface.z (0.000000), got 5.000000");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {surface: {z: 0, wind_speed: 0}}}]\n"),
+              "sonars[0].acoustics.surface.wind_speed: must be within [0.1, 30] m/s, got 0");
+    EXPECT_EQ(yamlError("sonars: [{acoustics: {surface: {z: 0, wind: 3}}}]\n"),
+              "FILE: sonars[0].acoustics.surface.wind: unknown key (expected z, roughness, wind_speed)");
+    EXPECT_EQ(yamlError("scene: x.sdf\nsonars: [{acoustics: {surface: {z: 0}, multipath: {order: 3}}}]\n"),
+              "sonars[0].acoustics.multipath.order: must be 0 (off), 1 (the surface) or 2 (also the seabed, then "
+              "the surface), got 3");
+}
+
 TEST(RunConfig, MaterialsChangeBuiltInsAndAddNewOnes) {
     test::TempDir dir;
     daemon::RunConfig c;

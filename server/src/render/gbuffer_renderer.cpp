@@ -204,9 +204,17 @@ void GBufferRenderer::setSeaSurface(double z) {
         addUpUniforms();
         sonarDepth_ = new osg::Uniform("sonarDepth", 0.0f);
         viewer_->getSceneData()->getOrCreateStateSet()->addUniform(sonarDepth_);
-        for (size_t i = 0; i < views_.size(); ++i)
-            cameras_[i]->getOrCreateStateSet()->addUniform(
-                new osg::Uniform("mirrored", views_[i].mirrored ? 1.0f : 0.0f));
+    }
+    // A point drawn through image (s, o) at depth d' lies truly at depth
+    // s d' + z (1 − s) + s o below the surface at z (s = ±1).
+    for (size_t i = 0; i < views_.size(); ++i) {
+        const VerticalImage& m = views_[i].image;
+        const osg::Vec2 depth(float(m.scale), float(z * (1.0 - m.scale) + m.scale * m.offset));
+        osg::StateSet* ss = cameras_[i]->getOrCreateStateSet();
+        if (osg::Uniform* u = ss->getUniform("imageDepth"))
+            u->set(depth);
+        else
+            ss->addUniform(new osg::Uniform("imageDepth", depth));
     }
     seaSurfaceZ_ = z;
 }
@@ -215,7 +223,10 @@ const std::vector<GBuffer>& GBufferRenderer::render(const Pose& sonarPose, Rende
     if (sonarDepth_) sonarDepth_->set(float(*seaSurfaceZ_ - sonarPose.Pos().Z()));
     for (size_t i = 0; i < views_.size(); ++i) {
         const osg::Matrixd view = osg::Matrixd::inverse(cameraToWorld(sonarPose, views_[i].yaw));
-        cameras_[i]->setViewMatrix(view);
+        // Drawn through its image in the view matrix, so that culling sees where the image lies.
+        const VerticalImage& m = views_[i].image;
+        cameras_[i]->setViewMatrix(
+            m.identity() ? view : osg::Matrixd::scale(1, 1, m.scale) * osg::Matrixd::translate(0, 0, m.offset) * view);
         if (!upInEye_.empty()) {
             osg::Vec3d up = osg::Matrixd::transform3x3(osg::Vec3d(0, 0, 1), view);
             up.normalize();

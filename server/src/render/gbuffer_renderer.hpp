@@ -52,9 +52,9 @@ public:
     // `program` must be the REFRACTION variant (loadGBufferProgram). A new
     // table replaces the last, for the next render.
     void setRefraction(const RefractionTable& table);
-    // The sea surface at world height `z`: views marked `mirrored` draw the
-    // scene's image in it, and nothing above it is drawn. `program` must be
-    // the MIRROR variant.
+    // The sea surface at world height `z`: nothing above it is drawn, in any
+    // view or through any image (ViewSpec::image). `program` must be the
+    // IMAGES variant.
     void setSeaSurface(double z);
 
     // The G-buffers of the last render, one per view (zeros before the first).
@@ -70,7 +70,7 @@ private:
     };
     void checkProgramLinked() const;
     // The per-view uniform of the world's up in eye coordinates, which the
-    // REFRACTION and MIRROR variants use; made on first need.
+    // REFRACTION and IMAGES variants use; made on first need.
     void addUpUniforms();
 
     std::vector<ViewSpec> views_;

@@ -45,7 +45,7 @@ TEST(BeamLut, EachBeamSubtendsItsAnalyticSolidAngle) {
 }
 
 TEST(BeamLut, PixelRaysAreTrueAnglesOfTheViewGeometry) {
-    render::ViewSpec v{deg2rad(30), std::tan(deg2rad(45)), 0.5, 4, 2};
+    render::ViewSpec v{deg2rad(30), std::tan(deg2rad(45)), 0.5, 4, 2, {}};
     const auto r = sonar::pixelRay(v, 3, 1);  // u = 0.75, w = 0.25
     EXPECT_NEAR(r.azimuth, deg2rad(30) + std::atan(0.75), 1e-12);
     EXPECT_NEAR(r.elevation, std::atan2(0.25, std::sqrt(1 + 0.75 * 0.75)), 1e-12);

@@ -30,12 +30,17 @@ double FlsConfig::verticalWeight(double elevation) const {
 namespace {
 // What is drawn through the water: the views and the shader's variant with
 // multipath, the warp with a profile, whose ranges are at the assumed speed.
+// The seabed's height places the rendered images; its material and roughness only weigh them.
+std::optional<double> seabedZ(const acoustics::AcousticConfig& a) {
+    return a.seabed ? std::optional<double>(a.seabed->z) : std::nullopt;
+}
+
 bool sameWater(const FlsConfig& a, const FlsConfig& b) {
     const auto& x = a.acoustics;
     const auto& y = b.acoustics;
     const bool sameProfile = x.profile.has_value() == y.profile.has_value() && (!x.profile || *x.profile == *y.profile);
     return x.multipathOrder == y.multipathOrder && x.refraction == y.refraction && sameProfile &&
-           x.surfaceZ == y.surfaceZ && x.refractionMaxEdge == y.refractionMaxEdge &&
+           x.surfaceZ == y.surfaceZ && seabedZ(x) == seabedZ(y) && x.refractionMaxEdge == y.refractionMaxEdge &&
            (!x.profile || a.soundSpeed == b.soundSpeed);
 }
 }  // namespace

@@ -28,7 +28,7 @@ namespace {
 std::vector<std::string> shaderVariants(const FlsConfig& c, const std::optional<Refraction>& refraction) {
     std::vector<std::string> defines;
     if (refraction) defines.push_back("REFRACTION");
-    if (c.acoustics.multipathOrder > 0) defines.push_back("MIRROR");
+    if (c.acoustics.multipathOrder > 0) defines.push_back("IMAGES");
     return defines;
 }
 }  // namespace

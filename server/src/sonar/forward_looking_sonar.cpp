@@ -75,8 +75,9 @@ ForwardLookingSonar::ForwardLookingSonar(const FlsConfig& config, const std::vec
     rendered_ = views_;
     if (config_.acoustics.multipathOrder > 0) {
         multipath_.emplace(config_.acoustics, config_.frequency, config_.soundSpeed);
-        rendered_ = SurfaceMultipath::withImages(views_);
+        rendered_ = multipath_->withImages(views_);
     }
+    if (config_.acoustics.surfaceWindSpeed) seaSurface_.emplace(config_.acoustics, config_.frequency);
     for (int b = 0; b < config_.beams; ++b)
         beamAzimuths_.push_back(static_cast<float>(-config_.fovHorizontal / 2.0 + (b + 0.5) * config_.beamSpacing()));
     for (int k = 0; k < config_.bins; ++k)
@@ -125,6 +126,10 @@ void ForwardLookingSonar::retune(const FlsConfig& config) {
     laws_ = surfaceLaws(materials_, config_.soundSpeed);
     cerqueiraAlpha_ = cerqueiraAlpha(config_);
     if (multipath_) multipath_.emplace(config_.acoustics, config_.frequency, config_.soundSpeed);
+    if (config_.acoustics.surfaceWindSpeed)
+        seaSurface_.emplace(config_.acoustics, config_.frequency);
+    else
+        seaSurface_.reset();
 }
 
 SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gbuffers, const Pose& sonarPose,
@@ -149,10 +154,11 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
     const bool seed = config_.acoustics.law == acoustics::EchoLaw::Cerqueira2016;
     const bool speckle = config_.acoustics.speckle && !seed;
     if (seed && !means_) means_.emplace(config_.beams, config_.bins);
-    if ((speckle || multipath_) && directions_.empty())
+    if ((speckle || multipath_ || seaSurface_) && directions_.empty())
         for (const auto& v : views_) directions_.push_back(pixelDirections(v));
     if (speckle && !speckleCells_) speckleCells_.emplace(config_.beams, config_.bins);
     if (multipath_ && !seed) multipath_->prepare(gbuffers, directions_, sonarPose, pool_.get());
+    if (seaSurface_ && !seed) seaSurface_->prepare(gbuffers, directions_, sonarPose, pool_.get());
     const RangeWindow window{config_.minRange, config_.maxRange, config_.bins};
     const Surfaces surfaces{materials_.empty() ? nullptr : &laws_};
     const SpeckleField field{nullptr,      sonarPose.Pos(), sonarPose.Rot(), config_.acoustics.speckleCell,
@@ -180,8 +186,15 @@ SonarFrame ForwardLookingSonar::makeFrame(const std::vector<render::GBuffer>& gb
                                               speckle ? &view : nullptr, speckle ? &*speckleCells_ : nullptr);
             partial[w].hits += s.hits;
             partial[w].rejected += s.rejected;
+            if (seaSurface_) {
+                // Its channel holds μ itself, which bare-μ surfaces give.
+                const BinningStats e =
+                    accumulate(seaSurface_->gbuffer(i), taps.data(), taps.data() + taps.size(), bins_, Surfaces{},
+                               speckle ? &view : nullptr, speckle ? &*speckleCells_ : nullptr);
+                partial[w].rejected += e.rejected;
+            }
             if (multipath_)
-                for (const SurfaceMultipath::Path& p : multipath_->paths(i))
+                for (const Multipath::Path& p : multipath_->paths(i))
                     accumulatePath(gbuffers[p.gbuffer], p.ranges.data(), p.weights.data(), taps.data(),
                                    taps.data() + taps.size(), bins_, surfaces);
         }

@@ -12,9 +12,10 @@
 #include "render/view_spec.hpp"
 #include "sonar/beam_lut.hpp"
 #include "sonar/fls_config.hpp"
+#include "sonar/multipath.hpp"
 #include "sonar/range_binner.hpp"
+#include "sonar/sea_surface_echo.hpp"
 #include "sonar/sonar_frame.hpp"
-#include "sonar/surface_multipath.hpp"
 
 namespace sonarsim::sonar {
 
@@ -61,9 +62,10 @@ private:
     BinAccumulator bins_;
     acoustics::EchoModel echo_;
     std::vector<acoustics::Material> materials_;
-    std::vector<acoustics::SurfaceLaw> laws_;    // for the sound speed in force
-    std::optional<SurfaceMultipath> multipath_;  // multipath.order 1 only
-    // Speckle and multipath only: each view pixel's direction in the sonar
+    std::vector<acoustics::SurfaceLaw> laws_;   // for the sound speed in force
+    std::optional<Multipath> multipath_;        // multipath.order 1 or 2
+    std::optional<SeaSurfaceEcho> seaSurface_;  // surface.wind_speed
+    // Speckle, multipath and the surface's echo only: each view pixel's direction in the sonar
     // frame, and speckle's cells' phasors; built on the first ping that needs them.
     std::vector<std::vector<float>> directions_;
     std::optional<SpeckleAccumulator> speckleCells_;
