@@ -29,7 +29,7 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(ROOT / "clients" / "python"))
 
 import sonarsim  # noqa: E402
-from sonar_reference import FrameGeometry, Reference  # noqa: E402
+from sonar_reference import FrameGeometry, Reference, Water  # noqa: E402
 
 SIGNAL_DB = -60.0  # bins within 60 dB of the reference's peak carry signal
 RETURN_DB = -40.0  # a beam's first return: its first bin within 40 dB of the frame's peak
@@ -57,6 +57,38 @@ sonars:
   - {{name: s, mount: {{xyz: [0, 0, 0], rpy_deg: [0, 30, 0]}}, fov_deg: 90, aperture_deg: 20, beams: 128, bins: 300,
       min_range: 1, max_range: 40, sound_speed: 1500}}
 """
+
+
+TERMS_CONFIG = """# The flat seabed under a surface 4 m above the sonar, with every water-column term but refraction.
+scene: world.sdf
+vehicle_pose: {xyz: [0, 0, 2]}
+sonars:
+  - name: s
+    fov_deg: 60
+    aperture_deg: 40
+    beams: 64
+    bins: 300
+    min_range: 0.5
+    max_range: 40
+    sound_speed: 1500
+    frequency: 200000
+    acoustics:
+      surface: {z: 6, roughness: 0.002, wind_speed: 5}
+      seabed: {z: 0, material: sand}
+      multipath: {order: 2}
+      volume_scattering_db: -80
+"""
+# The same terms for the reference; sand as the built-in material gives it (MODEL.md, "Materials").
+TERMS_WATER = dict(
+    surface_z=6.0,
+    surface_roughness=0.002,
+    wind_speed=5.0,
+    order=2,
+    seabed_z=0.0,
+    seabed_density=1900.0,
+    seabed_speed=1650.0,
+    volume_db=-80.0,
+)
 
 
 def terrain_obj(path: Path, n: int = 521, size: float = 80.0) -> int:
@@ -90,6 +122,7 @@ class Scene:
     config: Path
     msis: bool = False
     triangles: int = 0
+    water: dict | None = None  # the water-column terms, as Water's fields less frequency and sound speed
 
 
 def prepare_scenes(work: Path) -> list[Scene]:
@@ -97,6 +130,10 @@ def prepare_scenes(work: Path) -> list[Scene]:
     flat.mkdir(parents=True, exist_ok=True)
     (flat / "world.sdf").write_text(FLAT_WORLD)
     (flat / "sonar.yaml").write_text(FLAT_CONFIG)
+    terms = work / "terms"
+    terms.mkdir(parents=True, exist_ok=True)
+    (terms / "world.sdf").write_text(FLAT_WORLD)
+    (terms / "sonar.yaml").write_text(TERMS_CONFIG)
     mesh = work / "mesh"
     mesh.mkdir(parents=True, exist_ok=True)
     obj = mesh / "terrain.obj"
@@ -113,6 +150,13 @@ def prepare_scenes(work: Path) -> list[Scene]:
             msis=True,
         ),
         Scene("mesh", f"rough terrain mesh, {triangles} triangles (128 × 300, 90° × 20°)", mesh / "sonar.yaml"),
+        Scene(
+            "terms",
+            "flat seabed 2 m down, surface 4 m up: multipath order 2, the surface's echo, volume reverberation "
+            "(64 × 300, 60° × 40°)",
+            terms / "sonar.yaml",
+            water=TERMS_WATER,
+        ),
     ]
 
 
@@ -204,9 +248,13 @@ def metrics(frame: np.ndarray, reference: np.ndarray) -> dict:
 
 # Reference sampling: cells a beam across its azimuth span × across the vertical aperture.
 SAMPLINGS = [(2, 250), (4, 500), (8, 1000), (16, 2000), (32, 4000), (64, 8000)]
+# With the water column's terms each cell traces every image and bins every pair of legs: lighter.
+WATER_SAMPLINGS = [(1, 125), (2, 250), (4, 500), (8, 1000)]
 
 
-def reference_series(ref: Reference, geometries: list[FrameGeometry]) -> list[list[np.ndarray]]:
+def reference_series(
+    ref: Reference, geometries: list[FrameGeometry], samplings: list, water: Water | None = None
+) -> list[list[np.ndarray]]:
     """Each sampling's reference frames; frames of the same geometry (a static FLS) are traced once."""
 
     def key(g: FrameGeometry):
@@ -214,8 +262,8 @@ def reference_series(ref: Reference, geometries: list[FrameGeometry]) -> list[li
 
     distinct = {key(g): g for g in geometries}
     series = []
-    for n_az, n_el in SAMPLINGS:
-        traced = {k: ref.frame(g, n_az, n_el) for k, g in distinct.items()}
+    for n_az, n_el in samplings:
+        traced = {k: ref.frame(g, n_az, n_el, water) for k, g in distinct.items()}
         series.append([traced[key(g)] for g in geometries])
     return series
 
@@ -258,7 +306,10 @@ def run_scene(build: Path, scene: Scene, work: Path) -> dict:
     probe = Daemon(build, scene.config, [])
     views, width, height = probe.views()
     sound_speed = probe.client.info.sonars[0].sound_speed
+    frequency = probe.client.info.sonars[0].frequency
     probe.close()
+    water = Water(frequency=frequency, sound_speed=sound_speed, **scene.water) if scene.water else None
+    samplings = WATER_SAMPLINGS if water else SAMPLINGS
     ref = Reference(prefix, sound_speed)
     scene.triangles = len(ref.triangles)
     pings = 40 if scene.msis else PINGS
@@ -269,11 +320,11 @@ def run_scene(build: Path, scene: Scene, work: Path) -> dict:
         d.close()
         if series is None:
             t0 = time.time()
-            series = reference_series(ref, [FrameGeometry.of(f) for f in frames])
+            series = reference_series(ref, [FrameGeometry.of(f) for f in frames], samplings, water)
             reference_seconds = time.time() - t0
             best = stack(series[-1])
             convergence = [
-                dict(metrics(stack(s), best), cells_per_beam=a * e) for s, (a, e) in zip(series[:-1], SAMPLINGS[:-1])
+                dict(metrics(stack(s), best), cells_per_beam=a * e) for s, (a, e) in zip(series[:-1], samplings[:-1])
             ]
         frame = stack([f.data.astype(np.float64) for f in frames])
         rows.append(
@@ -294,7 +345,7 @@ def run_scene(build: Path, scene: Scene, work: Path) -> dict:
         "triangles": scene.triangles,
         "pings": pings,
         "reference": {
-            "cells_per_beam": SAMPLINGS[-1][0] * SAMPLINGS[-1][1],
+            "cells_per_beam": samplings[-1][0] * samplings[-1][1],
             "seconds": reference_seconds,
             "convergence": convergence,
         },
@@ -379,7 +430,9 @@ def write_report(results: list[dict], out: Path, machine: str, renderer: str, fi
         "",
         "Each frame is compared with a brute-force Embree ray tracing of the same acoustic model "
         "(tests/reference/sonar_reference.py), which shares no code with the renderer. Default terms "
-        "(absorption on, 20 log TVG), so frames are echo energy.",
+        "(absorption on, 20 log TVG), so frames are echo energy. The last scene adds the water column's "
+        'terms (MODEL.md, "Multipath" and "Reverberation"), which the reference traces through the scene\'s '
+        "images in the surface and the seabed; refraction is not in the reference yet.",
         "",
         "- **RMS dB**: over the bins within 60 dB of the reference's peak; a bin the renderer leaves empty "
         "counts at −60 dB.",
@@ -427,7 +480,9 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--build", type=Path, default=ROOT / "build")
     p.add_argument("--out", type=Path, default=ROOT / "reports")
-    p.add_argument("--only", nargs="*", help="scene names to run (default: all)")
+    p.add_argument(
+        "--only", nargs="*", help="scene names to run (default: all); the others keep their rows from accuracy.json"
+    )
     args = p.parse_args()
     work = args.build / "accuracy"
     scenes = [s for s in prepare_scenes(work) if not args.only or s.name in args.only]
@@ -436,6 +491,12 @@ def main() -> int:
         print(f"{scene.name}: {scene.title}", flush=True)
         results.append(run_scene(args.build, scene, work))
     args.out.mkdir(parents=True, exist_ok=True)
+    previous = args.out / "accuracy.json"
+    if args.only and previous.exists():
+        ran = {r["scene"] for r in results}
+        order = [s.name for s in prepare_scenes(work)]
+        kept = [r for r in json.loads(previous.read_text())["results"] if r["scene"] not in ran]
+        results = sorted(kept + results, key=lambda r: order.index(r["scene"]) if r["scene"] in order else len(order))
     figures = plot(results, args.out / "accuracy")
     machine = f"{cpu_name()}, {len(os.sched_getaffinity(0))} cores"
     write_report(results, args.out, machine, renderer_name(args.build), figures)

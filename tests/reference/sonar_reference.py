@@ -15,6 +15,16 @@ spread evenly between them, else it goes to the bin of the centre's range. With 
 (absorption on, 20 log TVG, no gain) the model's range factor is exactly 1, so this is the frame.
 As the cells shrink, the sum converges to the integral of the echo over the field; accuracy.py
 shows how fast.
+
+With `Water` terms it adds, from the formulas of MODEL.md and nothing of the renderer's:
+- multipath: the scene's triangles mirrored in the sea surface (order 1) and shifted down twice the
+  water's depth (order 2, off the seabed then the surface), each traced like the scene; every pair of
+  legs out and back but the direct echo's, at half the path's length, weighted by the legs' coherent
+  reflection coefficients and (r_c / r_out)² (MODEL.md, "Multipath");
+- the sea surface's own echo, the plane met by each cell's rays where the scene is not nearer,
+  Chapman–Harris's σ (MODEL.md, "Reverberation");
+- volume reverberation, s_v Ω Δr a bin.
+Curved rays through a sound-speed profile are not traced yet.
 """
 
 from __future__ import annotations
@@ -92,6 +102,71 @@ class FrameGeometry:
         )
 
 
+@dataclass(frozen=True)
+class Water:
+    """The water column's terms a frame was made with (the sonar's acoustics: keys)."""
+
+    surface_z: float
+    frequency: float  # Hz
+    sound_speed: float  # m/s, c_w
+    surface_roughness: float = 0.0  # m RMS
+    wind_speed: float | None = None  # m/s: the surface's echo
+    order: int = 0  # multipath
+    seabed_z: float | None = None
+    seabed_density: float = 0.0  # kg/m³
+    seabed_speed: float = 0.0  # m/s
+    volume_db: float | None = None  # S_v
+
+    def coherent(self, roughness: float, sin_grazing: np.ndarray) -> np.ndarray:
+        """exp(−2 (k σ sin θ)²), Eckart's Kirchhoff coefficient of a rough plane."""
+        k = 2 * math.pi * self.frequency / self.sound_speed
+        return np.exp(-2 * (k * roughness * sin_grazing) ** 2)
+
+    def seabed_reflection(self, sin_grazing: np.ndarray) -> np.ndarray:
+        """Rayleigh's |R| of a lossless fluid seabed, times its roughness loss (none here)."""
+        m = self.seabed_density / WATER_DENSITY
+        n2 = (self.sound_speed / self.seabed_speed) ** 2
+        root2 = n2 - (1 - sin_grazing**2)
+        b = np.sqrt(np.maximum(root2, 0.0))
+        r = np.abs((m * sin_grazing - b) / (m * sin_grazing + b))
+        return np.where(root2 > 0, r, 1.0)
+
+    def images(self) -> list[str]:
+        return ["direct"] + (["surface"] if self.order >= 1 else []) + (["seabed-surface"] if self.order >= 2 else [])
+
+    def image_z(self, image: str, z: np.ndarray) -> np.ndarray:
+        """A world height's image: mirrored in the surface, or shifted down 2 D."""
+        if image == "surface":
+            return 2 * self.surface_z - z
+        if image == "seabed-surface":
+            return z - 2 * (self.surface_z - self.seabed_z)
+        return z
+
+    def true_z(self, image: str, z: np.ndarray) -> np.ndarray:
+        """Where a height seen through `image` truly lies."""
+        if image == "seabed-surface":
+            return z + 2 * (self.surface_z - self.seabed_z)
+        return self.image_z(image, z)  # a mirror is its own inverse
+
+    def leg_energy(self, image: str, sin_grazing: np.ndarray) -> np.ndarray:
+        if image == "direct":
+            return np.ones_like(sin_grazing)
+        e = self.coherent(self.surface_roughness, sin_grazing) ** 2
+        if image == "seabed-surface":
+            e = e * self.seabed_reflection(sin_grazing) ** 2
+        return e
+
+
+def chapman_harris_db(grazing: np.ndarray, wind_speed: float, frequency: float) -> np.ndarray:
+    """Chapman & Harris (1962): S = 3.3 β log10(θ/30°) − 42.4 log10 β + 2.6, β = 158 (v f^⅓)^−0.58,
+    v in knots (1852 m per hour)."""
+    knots = wind_speed * 3600 / 1852
+    beta = 158 * (knots * frequency ** (1 / 3)) ** -0.58
+    deg = np.degrees(grazing)
+    with np.errstate(divide="ignore"):
+        return np.where(deg > 0, 3.3 * beta * np.log10(deg / 30) - 42.4 * math.log10(beta) + 2.6, -np.inf)
+
+
 def rotation(wxyz) -> np.ndarray:
     w, x, y, z = wxyz
     return np.array(
@@ -115,42 +190,67 @@ class Reference:
         with open(prefix + ".surfaces.json") as f:
             self.surfaces = [Surface.from_json(e, sound_speed) for e in json.load(f)]
         self.origin = None
-        self.scene = None
+        self.scenes: dict = {}
 
     def _centre(self, position: np.ndarray) -> None:
         if self.origin is not None and np.abs(position - self.origin).max() < 1e3:
             return
         self.origin = position.copy()
-        self.scene = rtcore_scene.EmbreeScene()
-        TriangleMesh(self.scene, (self.triangles - self.origin).astype(np.float32))
+        self.scenes = {}
 
-    def frame(self, g: FrameGeometry, n_az: int, n_el: int) -> np.ndarray:
+    def _scene(self, image: str, water: Water | None):
+        """The Embree scene of the triangles as drawn through `image`."""
+        if image not in self.scenes:
+            t = self.triangles.copy()
+            if water is not None:
+                t[..., 2] = water.image_z(image, t[..., 2])
+            scene = rtcore_scene.EmbreeScene()
+            TriangleMesh(scene, (t - self.origin).astype(np.float32))
+            self.scenes[image] = scene
+        return self.scenes[image]
+
+    def frame(self, g: FrameGeometry, n_az: int, n_el: int, water: Water | None = None) -> np.ndarray:
         """The (beams, bins) echo energy, from n_az × n_el cells a beam."""
         position = np.asarray(g.position, dtype=np.float64)
         self._centre(position)
-        offset = (position - self.origin).astype(np.float32)
         rot = rotation(g.orientation_wxyz)
         beams = len(g.azimuth_edges) - 1
         el_edges = np.linspace(-g.aperture / 2, g.aperture / 2, n_el + 1)
         el = 0.5 * (el_edges[:-1] + el_edges[1:])
         d_sin = np.diff(np.sin(el_edges))
+        images = water.images() if water is not None else ["direct"]
         out = np.zeros((beams, g.bins))
         for b in range(beams):
             a_edges = np.linspace(g.azimuth_edges[b], g.azimuth_edges[b + 1], n_az + 1)
             az = 0.5 * (a_edges[:-1] + a_edges[1:])
             omega = np.outer(np.diff(a_edges), d_sin)
-            centre = self._trace(az, el, rot, offset)
-            edge = self._trace(az, el_edges, rot, offset)
-            out[b] = self._bin(centre, edge, omega, g)
+            direct = None
+            for back in images:
+                centre = self._trace(az, el, rot, position, back, water)
+                edge = self._trace(az, el_edges, rot, position, back, water)
+                if back == "direct":
+                    direct = centre
+                for out_image in images:
+                    if back == "direct" and out_image == "direct":
+                        out[b] += self._bin(centre, edge, omega, g)
+                    else:
+                        out[b] += self._bin(centre, edge, omega, g, water, position, out_image, back)
+            if water is not None and water.wind_speed is not None:
+                out[b] += self._surface_echo(direct, az, el_edges, rot, omega, position, g, water)
+        if water is not None and water.volume_db is not None:
+            # s_v Ω Δr a bin, Ω the beam's Δφ · 2 sin(aperture / 2) (MODEL.md, "Reverberation").
+            widths = np.diff(g.azimuth_edges)
+            out += (10 ** (water.volume_db / 10) * widths * 2 * math.sin(g.aperture / 2) * g.bin_length)[:, None]
         return out
 
-    def _trace(self, az: np.ndarray, el: np.ndarray, rot: np.ndarray, offset: np.ndarray) -> dict:
+    def _trace(self, az, el, rot, position, image: str = "direct", water: Water | None = None) -> dict:
         A, E = np.meshgrid(az, el, indexing="ij")
         # FLU: forward, port, up; azimuth is positive to starboard.
         flu = np.stack([np.cos(E) * np.cos(A), -np.cos(E) * np.sin(A), np.sin(E)], axis=-1).reshape(-1, 3)
         dirs = flu @ rot.T
+        offset = (position - self.origin).astype(np.float32)
         origins = np.broadcast_to(offset, dirs.shape).astype(np.float32)
-        hit = self.scene.run(origins, dirs.astype(np.float32), output=1)
+        hit = self._scene(image, water).run(origins, dirs.astype(np.float32), output=1)
         shape = A.shape
         return {
             "prim": hit["primID"].reshape(shape),
@@ -160,15 +260,36 @@ class Reference:
             "dirs": dirs.reshape(*shape, 3),
         }
 
-    def _bin(self, centre: dict, edge: dict, omega: np.ndarray, g: FrameGeometry) -> np.ndarray:
+    def _path(self, t: dict, ok: np.ndarray, position, water: Water, out_image: str, back: str):
+        """Per hit of `back`'s image: the path's range and its weight (0 where the scatterer would lie
+        above the surface), from the true point and its `out_image` image. Edge rays that miss give inf."""
+        r_back = np.where(t["prim"][ok] >= 0, t["range"][ok], np.inf)
+        seen = position + t["dirs"][ok] * r_back[:, None]  # the image point
+        true_z = water.true_z(back, seen[:, 2])
+        out_point = seen.copy()
+        out_point[:, 2] = water.image_z(out_image, true_z)
+        r_out = np.linalg.norm(out_point - position, axis=1)
+        r_c = 0.5 * (r_out + r_back)
+        with np.errstate(invalid="ignore"):  # an edge's miss: inf / inf, never used
+            weight = (
+                water.leg_energy(back, np.abs(seen[:, 2] - position[2]) / r_back)
+                * water.leg_energy(out_image, np.abs(out_point[:, 2] - position[2]) / r_out)
+                * (r_c / r_out) ** 2
+            )
+        return r_c, np.where(true_z <= water.surface_z, weight, 0.0)
+
+    def _bin(self, centre, edge, omega, g: FrameGeometry, water=None, position=None, out_image=None, back=None):
         """Each hit cell's energy, spread evenly over the ranges between its two elevation edges when
         one smooth surface spans the cell, else put at the centre's range."""
         prim = centre["prim"]
         ok = prim >= 0
         p = prim[ok]
-        # The normal the renderer shades with: the vertex normals, interpolated at the hit.
+        # The normal the renderer shades with: the vertex normals, interpolated at the hit (as drawn:
+        # an image in the surface mirrors its z).
         u, v = centre["u"][ok][:, None], centre["v"][ok][:, None]
         n = (1 - u - v) * self.vertex_normals[p, 0] + u * self.vertex_normals[p, 1] + v * self.vertex_normals[p, 2]
+        if back == "surface":
+            n = n * np.array([1.0, 1.0, -1.0])
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
         cos_psi = np.abs(np.einsum("ij,ij->i", n, centre["dirs"][ok]))
         energy = np.zeros(len(p))
@@ -182,9 +303,39 @@ class Reference:
         # One smooth surface across the cell: both edges hit, and the centre lies on the chord between
         # them (a silhouette or a step breaks that; a crease between two facets of a mesh does not).
         smooth = (lo_prim >= 0) & (hi_prim >= 0) & (np.abs(r0 + r1 - 2 * r) <= 0.25 * np.abs(r1 - r0) + 1e-6 * r)
+        if out_image is not None:
+            rc, weight = self._path(centre, ok, position, water, out_image, back)
+            energy = energy * weight
+            # Each edge ray's own path range (a miss is caught by `smooth`).
+            e0 = {k: (x[:, :-1] if k != "dirs" else x[:, :-1, :]) for k, x in edge.items()}
+            e1 = {k: (x[:, 1:] if k != "dirs" else x[:, 1:, :]) for k, x in edge.items()}
+            r0 = self._path(e0, ok, position, water, out_image, back)[0]
+            r1 = self._path(e1, ok, position, water, out_image, back)[0]
+            r = rc
         start = np.where(smooth, np.minimum(r0, r1), r)
         stop = np.where(smooth, np.maximum(r0, r1), r)
         return spread(start, stop, energy, g.min_range, g.bin_length, g.bins)
+
+    def _surface_echo(self, direct, az, el_edges, rot, omega, position, g: FrameGeometry, water: Water):
+        """The sea surface's own echo: each cell's centre ray meets the plane at d / u (u its up
+        component), unless the scene is nearer; σ dΩ / cos ψ with cos ψ = u, spread over the ranges
+        at which its elevation edges meet the plane."""
+        depth = water.surface_z - position[2]
+        up = direct["dirs"][..., 2]
+        with np.errstate(divide="ignore"):
+            r = np.where(up > 0, depth / up, np.inf)
+        seen = (up > 0) & ((direct["prim"] < 0) | (direct["range"] > r))
+        sigma = 10 ** (chapman_harris_db(np.arcsin(np.clip(up, 0, 1)), water.wind_speed, water.frequency) / 10)
+        energy = np.where(seen, sigma * omega / np.where(up > 0, up, 1.0), 0.0)
+        A, E = np.meshgrid(az, el_edges, indexing="ij")
+        edge_up = (np.stack([np.cos(E) * np.cos(A), -np.cos(E) * np.sin(A), np.sin(E)], axis=-1) @ rot.T)[..., 2]
+        with np.errstate(divide="ignore"):
+            re = np.where(edge_up > 0, depth / edge_up, np.inf)
+        r0, r1 = re[:, :-1], re[:, 1:]
+        both = np.isfinite(r0) & np.isfinite(r1)
+        start = np.where(both, np.minimum(r0, r1), r)[seen]
+        stop = np.where(both, np.maximum(r0, r1), r)[seen]
+        return spread(start, stop, energy[seen], g.min_range, g.bin_length, g.bins)
 
 
 def spread(

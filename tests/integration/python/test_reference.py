@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "reference"))
-from sonar_reference import FrameGeometry, Reference, spread  # noqa: E402
+from sonar_reference import FrameGeometry, Reference, Water, spread  # noqa: E402
 
 H, MU = 2.0, 0.3
 SEABED = (
@@ -106,3 +106,78 @@ def test_the_reference_follows_the_sonar_anywhere(seabed):
 def test_spread_splits_an_interval_by_overlap():
     out = spread(np.array([0.25, 1.0, 0.0]), np.array([1.25, 1.0, 3.0]), np.array([1.0, 2.0, 3.0]), 0.0, 1.0, 4)
     np.testing.assert_allclose(out, [0.75 + 1.0, 0.25 + 2.0 + 1.0, 1.0, 0.0])
+
+
+# --- the water column's terms ------------------------------------------------------------------
+
+DEPTH = 4.0  # the sonar below the surface
+WIND, FREQUENCY = 5.0, 200e3
+
+
+def chapman_harris(grazing_deg: np.ndarray) -> np.ndarray:
+    """σ of Chapman & Harris (1962) at WIND m/s and FREQUENCY, worked from their formula."""
+    beta = 158 * (WIND / 0.514444 * FREQUENCY ** (1 / 3)) ** -0.58
+    return 10 ** ((3.3 * beta * np.log10(grazing_deg / 30) - 42.4 * np.log10(beta) + 2.6) / 10)
+
+
+def test_the_references_surface_echo_is_sigma_delta_phi_delta_r_over_r(seabed):
+    """A level sonar DEPTH under the surface: the strip of surface at range r, Δφ r Δr, is met at
+    grazing asin(DEPTH / r) and returns σ Δφ Δr / r (MODEL.md, "Reverberation"), from where the
+    surface enters the aperture on. The seabed below it is the same with and without."""
+    g = geometry(aperture=math.radians(40))
+    ref = Reference(seabed, 1500.0)
+    water = Water(surface_z=H + DEPTH, frequency=FREQUENCY, sound_speed=1500.0, wind_speed=WIND)
+    still = dataclasses.replace(water, wind_speed=None)
+    echo = ref.frame(g, 2, 2000, water) - ref.frame(g, 2, 2000, still)
+    edges = g.min_range + g.bin_length * np.arange(g.bins + 1)
+    nearest = DEPTH / math.sin(g.aperture / 2)
+    exact = np.zeros(g.bins)
+    for k in range(g.bins):
+        r = np.linspace(max(edges[k], nearest), max(edges[k + 1], nearest), 401)
+        f = chapman_harris(np.degrees(np.arcsin(DEPTH / r))) / r
+        exact[k] = np.sum((f[1:] + f[:-1]) / 2 * np.diff(r))
+    exact = np.outer(np.diff(g.azimuth_edges), exact)
+    signal = exact > 0
+    assert (echo[~signal] == 0).all()
+    np.testing.assert_allclose(echo[signal], exact[signal], rtol=2e-3)
+
+
+def test_the_renderer_agrees_with_the_reference_through_every_water_term(sonarsimd, tmp_path):
+    """The flat seabed under a surface 4 m above the sonar, with multipath to order 2 off the surface
+    and a sand seabed, the surface's echo and volume reverberation: the daemon's frame against the
+    reference's, two implementations of MODEL.md that share no code (accuracy.py, "terms")."""
+    from sonarsim.frame_file import read_frame
+
+    (tmp_path / "world.sdf").write_text(SEABED)
+    config = tmp_path / "sonar.yaml"
+    config.write_text(
+        "scene: world.sdf\nvehicle_pose: {xyz: [0, 0, 2]}\nsonars:\n"
+        "  - {name: s, fov_deg: 40, aperture_deg: 40, beams: 16, bins: 120, min_range: 0.5, max_range: 40,\n"
+        "     sound_speed: 1500, frequency: 200000, acoustics: {surface: {z: 6, roughness: 0.002, wind_speed: 5},\n"
+        "     seabed: {z: 0, material: sand}, multipath: {order: 2}, volume_scattering_db: -80}}\n"
+    )
+    prefix = tmp_path / "scene"
+    for args in (["--export-scene", prefix], ["--once", "--out", tmp_path / "frame.npy"]):
+        r = subprocess.run([str(sonarsimd), "--config", config, *args], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stdout + r.stderr
+    frame = read_frame(tmp_path / "frame.npy")
+    water = Water(
+        surface_z=6.0,
+        frequency=frame.frequency,
+        sound_speed=frame.sound_speed,
+        surface_roughness=0.002,
+        wind_speed=5.0,
+        order=2,
+        seabed_z=0.0,
+        seabed_density=1900.0,  # the built-in sand's
+        seabed_speed=1650.0,
+        volume_db=-80.0,
+    )
+    reference = Reference(prefix, frame.sound_speed).frame(FrameGeometry.of(frame), 2, 500, water)
+    data = frame.data.astype(np.float64)
+    assert data.sum() == pytest.approx(reference.sum(), rel=0.01)
+    signal = reference >= reference.max() * 1e-6
+    ratio_db = 10 * np.log10(np.maximum(data[signal], 1e-30) / reference[signal])
+    assert np.sqrt(np.mean(ratio_db**2)) < 0.5
+    # Without the water terms, the frame would be some 40 % lighter: the test sees them.
+    assert Reference(prefix, frame.sound_speed).frame(FrameGeometry.of(frame), 2, 500).sum() < 0.8 * reference.sum()
