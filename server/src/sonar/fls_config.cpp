@@ -28,13 +28,13 @@ double FlsConfig::verticalWeight(double elevation) const {
 }
 
 namespace {
-// What is drawn through the water: the views and the shader's variant with
-// multipath, the warp with a profile, whose ranges are at the assumed speed.
 // The seabed's height places the rendered images; its material and roughness only weigh them.
 std::optional<double> seabedZ(const acoustics::AcousticConfig& a) {
     return a.seabed ? std::optional<double>(a.seabed->z) : std::nullopt;
 }
 
+// What is drawn through the water: the views and the shader's variant with
+// multipath, the warp with a profile, whose ranges are at the assumed speed.
 bool sameWater(const FlsConfig& a, const FlsConfig& b) {
     const auto& x = a.acoustics;
     const auto& y = b.acoustics;

@@ -33,7 +33,7 @@ public:
     void retune(const FlsConfig& config);
     const std::vector<render::ViewSpec>& views() const { return views_; }
     // What the renderer must draw for makeFrame: views(), then, with
-    // multipath, each of them mirrored in the sea surface.
+    // multipath, all of them again through each image (Multipath::withImages).
     const std::vector<render::ViewSpec>& renderedViews() const { return rendered_; }
 
     // `gbuffers[i]` is the render of `renderedViews()[i]` at `sonarPose`. Binned in

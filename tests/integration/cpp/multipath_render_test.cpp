@@ -32,6 +32,28 @@ double energyIn(const sonar::SonarFrame& f, double r0, double r1) {
     return e;
 }
 
+// Sand, as the built-in material gives it.
+acoustics::AcousticConfig::SeabedPlane sandAt(double z) { return {z, "sand", 1900.0, 1650.0, 0.0}; }
+
+// A frame less another of the same shape, bin by bin.
+sonar::SonarFrame minus(sonar::SonarFrame a, const sonar::SonarFrame& b) {
+    for (std::size_t k = 0; k < a.data.size(); ++k) a.data[k] -= b.data[k];
+    return a;
+}
+
+// A side-scan tilted 20° down with a 50° hard-cut fan (depressions −5° to
+// 45°), 800 bins to 40 m, and the flat seabed 12 m deep it looks at.
+sonar::SssConfig sideScan() {
+    sonar::SssConfig s;
+    s.tilt = deg2rad(20);
+    s.verticalBeamwidth = deg2rad(50);
+    s.bins = 800;
+    s.maxRange = 40;
+    return s;
+}
+const std::string kSeabed12 =
+    world(model("seabed", "0 0 -12 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>", 0.3));
+
 }  // namespace
 
 TEST(Multipath, APointTargetUnderTheSurfaceHasItsGhostAndCrossPathsWhereTheImageSays) {
@@ -83,16 +105,11 @@ TEST(Multipath, ASideScanOverAFlatSeabedShowsTheSurfaceMultipleAtTheCrossPathsRa
     // the fan here; the cross path of the seabed's nearest point (depression
     // 45°: 10 m out, r_d = 14.14 m, r' = √(10² + 14²) = 17.20 m) comes first,
     // at their mean, 15.67 m.
-    sonar::SssConfig s;
-    s.tilt = deg2rad(20);
-    s.verticalBeamwidth = deg2rad(50);
-    s.bins = 800;
-    s.maxRange = 40;
+    const sonar::SssConfig s = sideScan();
     sonar::FlsConfig base;
     base.acoustics.surfaceZ = 0.0;
     base.acoustics.multipathOrder = 1;
-    const std::string sdf =
-        world(model("seabed", "0 0 -12 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>", 0.3));
+    const std::string& sdf = kSeabed12;
     sonar::FlsConfig off = base;
     off.acoustics.multipathOrder = 0;
     const Pose pose(0, 0, -2, 0, 0, 0);
@@ -103,25 +120,13 @@ TEST(Multipath, ASideScanOverAFlatSeabedShowsTheSurfaceMultipleAtTheCrossPathsRa
     const double rd = 10 / std::sin(deg2rad(45)), rm = std::hypot(10.0, 14.0);
     const double bin = s.binLength();
     EXPECT_NEAR(with.frame.binRanges[firstBinAbove(without.frame, 0, 0.0f)], rd, bin);
-    sonar::SonarFrame extra = with.frame;
-    for (std::size_t k = 0; k < extra.data.size(); ++k) extra.data[k] -= without.frame.data[k];
+    const sonar::SonarFrame extra = minus(with.frame, without.frame);
     const int k = firstBinAbove(extra, 0, 1e-9f);
     ASSERT_GE(k, 0);
     EXPECT_NEAR(extra.binRanges[k], 0.5 * (rd + rm), bin);
     // Before it the frames are the same bytes.
     for (int j = 0; j < k; ++j) EXPECT_EQ(with.frame.data[j], without.frame.data[j]) << j;
 }
-
-namespace {
-// Sand, as the built-in material gives it.
-acoustics::AcousticConfig::SeabedPlane sandAt(double z) { return {z, "sand", 1900.0, 1650.0, 0.0}; }
-
-// A frame less another of the same shape, bin by bin.
-sonar::SonarFrame minus(sonar::SonarFrame a, const sonar::SonarFrame& b) {
-    for (std::size_t k = 0; k < a.data.size(); ++k) a.data[k] -= b.data[k];
-    return a;
-}
-}  // namespace
 
 TEST(Multipath, ASideScanSeesTheSeabedAgainAfterARoundTripOfTheWaterColumn) {
     // The side-scan above, 2 m deep over a seabed 12 m deep. Off the seabed
@@ -131,19 +136,14 @@ TEST(Multipath, ASideScanSeesTheSeabedAgainAfterARoundTripOfTheWaterColumn) {
     // 35.44 m through that image: its path out one way and back the other
     // (sonar → seabed → surface → seabed → sonar) comes first, at their mean,
     // 24.79 m. The image itself lies below the fan's edge until 34 m out.
-    sonar::SssConfig s;
-    s.tilt = deg2rad(20);
-    s.verticalBeamwidth = deg2rad(50);
-    s.bins = 800;
-    s.maxRange = 40;
+    const sonar::SssConfig s = sideScan();
     sonar::FlsConfig surfaceOnly;
     surfaceOnly.acoustics.surfaceZ = 0.0;
     surfaceOnly.acoustics.multipathOrder = 1;
     surfaceOnly.acoustics.seabed = sandAt(-12.0);
     sonar::FlsConfig both = surfaceOnly;
     both.acoustics.multipathOrder = 2;
-    const std::string sdf =
-        world(model("seabed", "0 0 -12 0 0 0", "<plane><normal>0 0 1</normal><size>400 400</size></plane>", 0.3));
+    const std::string& sdf = kSeabed12;
     const Pose pose = sonar::channelPose(Pose(0, 0, -2, 0, 0, 0), s, sonar::SssChannel::Starboard);
     const Rendered one = renderWorld(sdf, sonar::channelConfig(s, surfaceOnly), pose);
     const Rendered two = renderWorld(sdf, sonar::channelConfig(s, both), pose);
