@@ -307,8 +307,8 @@ class Reference:
             rc, weight = self._path(centre, ok, position, water, out_image, back)
             energy = energy * weight
             # Each edge ray's own path range (a miss is caught by `smooth`).
-            e0 = {k: (x[:, :-1] if k != "dirs" else x[:, :-1, :]) for k, x in edge.items()}
-            e1 = {k: (x[:, 1:] if k != "dirs" else x[:, 1:, :]) for k, x in edge.items()}
+            e0 = {k: x[:, :-1] for k, x in edge.items()}
+            e1 = {k: x[:, 1:] for k, x in edge.items()}
             r0 = self._path(e0, ok, position, water, out_image, back)[0]
             r1 = self._path(e1, ok, position, water, out_image, back)[0]
             r = rc

@@ -14,4 +14,8 @@ constexpr double kSoundSpeedSeawater = 1500.0;
 constexpr double kMinSoundSpeed = 1300.0;
 constexpr double kMaxSoundSpeed = 1800.0;
 
+// Density of sea water at 10 °C, 35 ppt and the surface, kg/m³ (EOS-80,
+// UNESCO 1981), the water side of every impedance and density ratio.
+constexpr double kSeawaterDensity = 1026.95;
+
 }  // namespace sonarsim::acoustics

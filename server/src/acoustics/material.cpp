@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "acoustics/constants.hpp"
 #include "acoustics/decibels.hpp"
 
 namespace sonarsim::acoustics {
@@ -11,7 +12,6 @@ namespace sonarsim::acoustics {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-constexpr double kSeawaterDensity = 1026.95;  // kg/m³, EOS-80 at 10 °C, 35 ppt, 0 dbar
 
 // Sediments and rock: Jensen, Kuperman, Porter & Schmidt, "Computational
 // Ocean Acoustics", 2nd ed. (2011), Table 1.3, density ρ_b/ρ_w (ρ_w = 1 g/cm³)

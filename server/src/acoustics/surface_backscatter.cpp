@@ -5,12 +5,14 @@
 
 namespace sonarsim::acoustics {
 
-double chapmanHarrisDb(double grazing, double windSpeed, double frequency) {
+ChapmanHarris::ChapmanHarris(double windSpeed, double frequency)
+    : beta_(158.0 * std::pow(windSpeed / kMetresPerSecondPerKnot * std::cbrt(frequency), -0.58)),
+      constant_(-42.4 * std::log10(beta_) + 2.6) {}
+
+double ChapmanHarris::db(double grazing) const {
     const double degrees = grazing * 180.0 / 3.14159265358979323846;
     if (!(degrees > 0.0)) return -std::numeric_limits<double>::infinity();
-    const double knots = windSpeed / kMetresPerSecondPerKnot;
-    const double beta = 158.0 * std::pow(knots * std::cbrt(frequency), -0.58);
-    return 3.3 * beta * std::log10(degrees / 30.0) - 42.4 * std::log10(beta) + 2.6;
+    return 3.3 * beta_ * std::log10(degrees / 30.0) + constant_;
 }
 
 }  // namespace sonarsim::acoustics

@@ -14,7 +14,15 @@ constexpr double kMetresPerSecondPerKnot = 1852.0 / 3600.0;
 // θ the grazing angle in degrees, v the wind speed in knots, f in Hz.
 // Fitted to measurements at 0.4–6.4 kHz and grazing angles up to about
 // 40°; an imaging sonar's use is an extrapolation, which MODEL.md states.
-// −∞ at grazing (θ ≤ 0).
-double chapmanHarrisDb(double grazing, double windSpeed, double frequency);
+// −∞ at grazing (θ ≤ 0). β depends only on the wind and the frequency, so
+// it is worked out once; db() is called per pixel.
+class ChapmanHarris {
+public:
+    ChapmanHarris(double windSpeed, double frequency);
+    double db(double grazing) const;
+
+private:
+    double beta_, constant_;
+};
 
 }  // namespace sonarsim::acoustics

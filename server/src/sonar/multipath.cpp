@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "acoustics/material.hpp"
+#include "acoustics/constants.hpp"
 
 namespace sonarsim::sonar {
 
@@ -29,8 +29,7 @@ Multipath::Multipath(const acoustics::AcousticConfig& c, double frequency, doubl
       surfaceZ_(c.surfaceZ.value_or(0.0)),
       images_{Image::Direct, Image::Surface} {
     if (c.multipathOrder >= 2 && c.seabed) {
-        const double rhoWater = acoustics::seawaterImpedance(soundSpeed) / soundSpeed;
-        waveguide_.seabed = acoustics::Seabed{surfaceZ_ - c.seabed->z, c.seabed->density / rhoWater,
+        waveguide_.seabed = acoustics::Seabed{surfaceZ_ - c.seabed->z, c.seabed->density / acoustics::kSeawaterDensity,
                                               c.seabed->soundSpeed / soundSpeed, c.seabed->roughness};
         images_.push_back(Image::SeabedSurface);
     }
@@ -74,20 +73,20 @@ void Multipath::prepare(const std::vector<render::GBuffer>& gbuffers, const std:
         }
         const float* d = directions[v].data();
         const auto share = [&](std::size_t first, std::size_t end) {
-            for (std::size_t k = 0; k < pairs.size(); ++k) {
-                const float* px = gbuffers[paths_[v][k].gbuffer].rgba.data();
-                float* ranges = paths_[v][k].ranges.data();
-                float* weights = paths_[v][k].weights.data();
-                for (std::size_t i = first; i < end; ++i) {
-                    if (px[4 * i + 3] == 0.0f) {
-                        weights[i] = 0.0f;
+            for (std::size_t i = first; i < end; ++i) {
+                // One pixel, one direction, for every image's view of it.
+                const double u = up.X() * d[3 * i] + up.Y() * d[3 * i + 1] + up.Z() * d[3 * i + 2];
+                for (std::size_t k = 0; k < pairs.size(); ++k) {
+                    Path& path = paths_[v][k];
+                    const float* px = gbuffers[path.gbuffer].rgba.data() + 4 * i;
+                    if (px[3] == 0.0f) {
+                        path.weights[i] = 0.0f;
                         continue;
                     }
-                    const double u = up.X() * d[3 * i] + up.Y() * d[3 * i + 1] + up.Z() * d[3 * i + 2];
-                    const acoustics::ImagePath path =
-                        acoustics::imagePath(pairs[k].out, pairs[k].back, px[4 * i], u, waveguide_);
-                    ranges[i] = static_cast<float>(path.range);
-                    weights[i] = static_cast<float>(path.weight);
+                    const acoustics::ImagePath p =
+                        acoustics::imagePath(pairs[k].out, pairs[k].back, px[0], u, waveguide_);
+                    path.ranges[i] = static_cast<float>(p.range);
+                    path.weights[i] = static_cast<float>(p.weight);
                 }
             }
         };

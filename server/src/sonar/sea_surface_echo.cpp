@@ -9,7 +9,7 @@
 namespace sonarsim::sonar {
 
 SeaSurfaceEcho::SeaSurfaceEcho(const acoustics::AcousticConfig& c, double frequency)
-    : surfaceZ_(c.surfaceZ.value_or(0.0)), windSpeed_(c.surfaceWindSpeed.value_or(0.0)), frequency_(frequency) {}
+    : surfaceZ_(c.surfaceZ.value_or(0.0)), law_(c.surfaceWindSpeed.value_or(0.0), frequency) {}
 
 void SeaSurfaceEcho::prepare(const std::vector<render::GBuffer>& rendered,
                              const std::vector<std::vector<float>>& directions, const Pose& pose,
@@ -47,8 +47,7 @@ void SeaSurfaceEcho::prepare(const std::vector<render::GBuffer>& rendered,
                 // Hidden by what the scene puts nearer.
                 if (scene.rgba[4 * i + 3] != 0.0f && scene.rgba[4 * i] < r) continue;
                 const double cosIncidence = depth / r;  // the sine of the grazing angle
-                const double sigma = acoustics::dbToPowerRatio(
-                    acoustics::chapmanHarrisDb(std::asin(std::min(1.0, cosIncidence)), windSpeed_, frequency_));
+                const double sigma = acoustics::dbToPowerRatio(law_.db(std::asin(std::min(1.0, cosIncidence))));
                 const std::size_t col = i % std::size_t(g.width), row = i / std::size_t(g.width);
                 const std::size_t w = std::size_t(g.width);
                 g.rgba[4 * i] = float(r);

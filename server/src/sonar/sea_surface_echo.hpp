@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "acoustics/acoustic_config.hpp"
+#include "acoustics/surface_backscatter.hpp"
 #include "geometry/pose.hpp"
 #include "parallel/worker_pool.hpp"
 #include "render/view_spec.hpp"
@@ -30,7 +31,8 @@ public:
     const render::GBuffer& gbuffer(std::size_t v) const { return gbuffers_[v]; }
 
 private:
-    double surfaceZ_, windSpeed_, frequency_;
+    double surfaceZ_;
+    acoustics::ChapmanHarris law_;
     std::vector<render::GBuffer> gbuffers_;
 };
 

@@ -291,13 +291,13 @@ TEST(Reverberation, TheSurfaceEchoIsSigmaDeltaPhiDeltaROverRAndHidesBehindTheSce
     const Pose pose(0, 0, -2, 0, 0, 0);
     const Rendered r = renderWorld(world(""), c, pose);
     const std::vector<double> e = acrossBeams(r.frame);
+    const acoustics::ChapmanHarris law(5.0, 100e3);
     const auto closedForm = [&](double r0, double r1) {
         double sum = 0;
         const int n = 4000;
         for (int i = 0; i < n; ++i) {
             const double range = r0 + (i + 0.5) * (r1 - r0) / n;
-            sum += acoustics::dbToPowerRatio(acoustics::chapmanHarrisDb(std::asin(2.0 / range), 5.0, 100e3)) / range *
-                   (r1 - r0) / n;
+            sum += acoustics::dbToPowerRatio(law.db(std::asin(2.0 / range))) / range * (r1 - r0) / n;
         }
         return c.fovHorizontal * sum;
     };

@@ -179,5 +179,5 @@ def test_the_renderer_agrees_with_the_reference_through_every_water_term(sonarsi
     signal = reference >= reference.max() * 1e-6
     ratio_db = 10 * np.log10(np.maximum(data[signal], 1e-30) / reference[signal])
     assert np.sqrt(np.mean(ratio_db**2)) < 0.5
-    # Without the water terms, the frame would be some 40 % lighter: the test sees them.
+    # Without the water terms the frame is more than a fifth lighter: the checks above see them.
     assert Reference(prefix, frame.sound_speed).frame(FrameGeometry.of(frame), 2, 500).sum() < 0.8 * reference.sum()
